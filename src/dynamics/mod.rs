@@ -11,7 +11,9 @@ pub mod propagator;
 pub mod rk4;
 pub mod simulator;
 mod simulator_table;
+pub mod stage_grid;
 pub mod system;
+pub mod tooth_basis;
 
 pub use equations::{Channel, State, ALL_CHANNELS, CHANNELS};
 pub use periodic::{

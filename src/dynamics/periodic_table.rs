@@ -95,19 +95,19 @@ impl<'t> PeriodMap<'t> {
         let fft = FftPlanner::new().plan_fft_forward(period);
         let mut buf = vec![Complex::new(0.0, 0.0); CHANNELS * period];
         let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-        let load = table.torque_nm / table.base.mesh.pair.base_radius_p;
+        let load = table.torque_nm / table.base().mesh.pair.base_radius_p;
         let mut node = |tau: f64, weight: f64, map: usize, at: f64| {
             let p = table.point(at);
             for (k, z) in zs.iter().enumerate() {
                 let mut c = table.cycle_coefficients(&p, z);
                 let mut inst = p.inst;
-                for (t, term) in table.terms.iter().enumerate() {
+                for (t, term) in table.terms().iter().enumerate() {
                     inst.pairs[term.slot].dh += z[N + 1 + t] * p.basis_dh[t];
                 }
                 c.ste = static_te(&inst, load);
                 let x = State::from_vec(&table.state_at(map, z));
-                let m = motion(&table.base, &c, &x, table.torque_nm, true);
-                let y = outputs(&table.base, &c, &x, &m);
+                let m = motion(table.base(), &c, &x, table.torque_nm, true);
+                let y = outputs(table.base(), &c, &x, &m);
                 for (ch, &v) in y.iter().enumerate() {
                     buf[ch * period + k] = Complex::new(v, 0.0);
                 }

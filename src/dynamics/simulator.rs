@@ -20,6 +20,7 @@ use super::equations::{motion, outputs, Outputs, State};
 use super::grid::cycle_events;
 use super::propagator::CycleTable;
 use super::rk4::{rk4_step, StagePoint};
+use super::stage_grid::StageGrid;
 use super::system::GearSystem;
 use crate::gear::rpm_to_rad_per_s;
 
@@ -120,11 +121,16 @@ pub(super) const MIN_TABLE_SECONDS: f64 = 5e-3;
 /// Longest step when the mesh barely moves (near zero speed), s.
 pub(super) const MAX_STEP_SECONDS: f64 = 5e-6;
 
-/// The propagator of the last constant operating point a [`Simulator`] used,
-/// kept between simulators of the same system (empty by default). A cache
-/// must be dropped when the system changes (e.g. a new tooth surface).
+/// The propagator of the last constant operating point a [`Simulator`] used
+/// and the stage points it was built from (which serve every speed at that
+/// torque when the friction model does not depend on speed), kept between
+/// simulators of the same system (empty by default). A cache must be dropped
+/// when the system changes (e.g. a new tooth surface).
 #[derive(Debug, Clone, Default)]
-pub struct PropagatorCache(Option<CycleTable>);
+pub struct PropagatorCache {
+    table: Option<CycleTable>,
+    stages: Option<StageGrid>,
+}
 
 /// Advances a [`SimState`] with a fixed system.
 #[derive(Debug, Clone)]
@@ -133,9 +139,11 @@ pub struct Simulator<'a> {
     /// Event phases τ̄ of one mesh cycle.
     events: Vec<f64>,
     pub(super) steps_per_cycle: usize,
-    /// The propagator of the last constant operating point (a pure function
-    /// of (Ω_p, T_p), so keeping it never changes results).
+    /// The propagator of the last constant operating point and its stage
+    /// points (pure functions of (Ω_p, T_p) and of (T_p, grid), so keeping
+    /// them never changes results).
     pub(super) table: RefCell<Option<CycleTable>>,
+    pub(super) stages: RefCell<Option<StageGrid>>,
 }
 
 impl<'a> Simulator<'a> {
@@ -146,6 +154,7 @@ impl<'a> Simulator<'a> {
             events: cycle_events(&system.mesh),
             steps_per_cycle,
             table: RefCell::new(None),
+            stages: RefCell::new(None),
         }
     }
 
@@ -158,13 +167,17 @@ impl<'a> Simulator<'a> {
         cache: PropagatorCache,
     ) -> Self {
         let sim = Self::new(system, steps_per_cycle);
-        sim.table.replace(cache.0);
+        sim.table.replace(cache.table);
+        sim.stages.replace(cache.stages);
         sim
     }
 
     /// The propagator this simulator holds, for [`Self::with_cache`].
     pub fn into_cache(self) -> PropagatorCache {
-        PropagatorCache(self.table.into_inner())
+        PropagatorCache {
+            table: self.table.into_inner(),
+            stages: self.stages.into_inner(),
+        }
     }
 
     /// The next phase boundary after `phase`: an event or a uniform grid point;

@@ -14,9 +14,12 @@ use nalgebra::{SMatrix, SVector};
 
 use super::coefficients::{dynamic_coefficients, mesh_coefficients};
 use super::equations::{motion, outputs, Outputs, State, DOF};
-use super::propagator::{CycleTable, N};
+use std::sync::Arc;
+
+use super::propagator::{CycleTable, ToothBasis, N};
 use super::rk4::{rk4_step, StagePoint};
 use super::simulator::{DriveRamp, PhaseLaw, SimState, Simulator, MAX_STEP_SECONDS};
+use super::stage_grid::StageGrid;
 use crate::gear::rpm_to_rad_per_s;
 
 /// Walks the nodes of a block at constant speed and torque.
@@ -195,8 +198,9 @@ pub(super) const MAX_TABLE_STEPS: usize = 8192;
 
 impl Simulator<'_> {
     /// Steps per cycle of the table at pinion speed Ω_p (rad/s): the grid of the
-    /// RK4 path, `steps_per_cycle`, refined so that no step is longer than
-    /// [`MAX_STEP_SECONDS`] at low speed; `None` beyond [`MAX_TABLE_STEPS`].
+    /// RK4 path, `steps_per_cycle`, refined by whole multiples so that no step
+    /// is longer than [`MAX_STEP_SECONDS`] at low speed; `None` beyond
+    /// [`MAX_TABLE_STEPS`].
     pub(super) fn table_steps(&self, omega_p: f64) -> Option<usize> {
         let f_m = f64::from(self.system.mesh.pair.spec.pinion.teeth) * omega_p
             / (2.0 * std::f64::consts::PI);
@@ -204,7 +208,10 @@ impl Simulator<'_> {
         if !cap.is_finite() || cap > MAX_TABLE_STEPS as f64 {
             return None;
         }
-        let steps = self.steps_per_cycle.max(cap as usize);
+        // A multiple of the grid's steps per cycle, so that the stage points
+        // of one grid serve a range of low speeds.
+        let per = self.steps_per_cycle.max(1);
+        let steps = per * (cap as usize).div_ceil(per).max(1);
         (steps <= MAX_TABLE_STEPS).then_some(steps)
     }
 
@@ -236,8 +243,26 @@ impl Simulator<'_> {
                 let steps = self
                     .table_steps(omega)
                     .expect("the caller checked the grid size");
-                CycleTable::build(self.system, omega, torque, steps, true)
-                    .expect("the caller checked CycleTable::supports")
+                let cached = self.stages.take();
+                let grid = match cached {
+                    Some(g)
+                        if g.matches(
+                            torque,
+                            StageGrid::evaluation_speed(&g.basis, omega),
+                            steps,
+                        ) =>
+                    {
+                        g
+                    }
+                    _ => {
+                        let basis = Arc::new(ToothBasis::new(self.system));
+                        let omega_eval = StageGrid::evaluation_speed(&basis, omega);
+                        StageGrid::build(basis, torque, omega_eval, steps)
+                    }
+                };
+                let table = CycleTable::from_grid(&grid, omega, true);
+                self.stages.replace(Some(grid));
+                table
             }
         };
         let mut walker = Walker::new(self, &table, sim.state, sim.phase);

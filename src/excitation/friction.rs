@@ -73,6 +73,16 @@ impl FrictionModel {
         }
     }
 
+    /// Whether μ_i depends on the pinion speed (Ω_p > 0): the EHL and the
+    /// Benedict–Kelley models do (sliding and rolling velocities); none,
+    /// Coulomb and smoothed Coulomb depend on the contact position only.
+    pub fn depends_on_speed(&self) -> bool {
+        matches!(
+            self,
+            FrictionModel::BenedictKelley { .. } | FrictionModel::XuEhl { .. }
+        )
+    }
+
     /// μ_i of a contact at u (m) carrying the quasi-static load `pair_load` (N),
     /// at pinion speed Ω_p (rad/s).
     pub fn coefficient(&self, pair: &GearPair, u: f64, pair_load: f64, omega_p: f64) -> f64 {
