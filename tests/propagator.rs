@@ -2,13 +2,18 @@
 //! periodic steady state (shooting and transient) and the transient simulator,
 //! including speed and torque changes between blocks and per-tooth undulation.
 
+use std::sync::Arc;
+
 use gearnoise::config::ParamSet;
 use gearnoise::dynamics::periodic::periodic_steady_state_rk4;
+use gearnoise::dynamics::propagator::{CycleTable, ToothBasis};
 use gearnoise::dynamics::simulator::{DriveRamp, SimState, Simulator};
+use gearnoise::dynamics::stage_grid::StageGrid;
 use gearnoise::dynamics::{
     periodic_steady_state, GearSystem, Method, OperatingPoint, PeriodicSolution, SolverSettings,
     ALL_CHANNELS, CHANNELS,
 };
+use gearnoise::gear::rpm_to_rad_per_s;
 
 fn params(sets: &[&str]) -> ParamSet {
     let mut p = ParamSet::nasa_glenn();
@@ -308,4 +313,57 @@ fn held_blocks_below_the_table_speed_take_rk4() {
     sim.advance_rk4(&mut b, &drive, 1.0 / 51_200.0, 256, |y| yb.push(*y));
     assert_eq!(a, b);
     assert_eq!(ya, yb);
+}
+
+/// Every column of every node map of a table at `omega` (rad/s) from a stage
+/// grid evaluated at `omega_eval`.
+fn node_maps(system: &GearSystem, omega: f64, omega_eval: f64) -> Vec<[f64; 10]> {
+    let basis = Arc::new(ToothBasis::new(system));
+    let grid = StageGrid::build(basis, 45.2, omega_eval, 256);
+    let table = CycleTable::from_grid(&grid, omega, false);
+    (0..table.nodes())
+        .flat_map(|s| (0..table.cols).map(move |j| (s, j)))
+        .map(|(s, j)| *table.column(s, j))
+        .collect()
+}
+
+#[test]
+fn one_stage_grid_per_torque_serves_every_speed() {
+    // The speed enters the stage points only through the excitation rates,
+    // which are proportional to it: a grid evaluated at 1 rad/s, rescaled,
+    // gives the table of a grid evaluated at the table's own speed.
+    let tip_relief = ["gear.tip_relief.amount_um=10"];
+    for (name, sets) in [
+        ("reference", &[][..]),
+        ("random", RANDOM),
+        ("tip relief", &tip_relief[..]),
+    ] {
+        let system = GearSystem::from_params(&params(sets)).unwrap();
+        for rpm in [1000.0, 4875.0] {
+            let omega = rpm_to_rad_per_s(rpm);
+            let (free, own) = (
+                node_maps(&system, omega, 1.0),
+                node_maps(&system, omega, omega),
+            );
+            let scale = own.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let worst = free
+                .iter()
+                .flatten()
+                .zip(own.iter().flatten())
+                .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(
+                worst <= 1e-12 * scale,
+                "{name} at {rpm} rpm: {worst} of {scale}"
+            );
+        }
+    }
+    // Speed-dependent friction is no such case: the grid must be evaluated at
+    // the table's speed, and the maps then differ.
+    let ehl = GearSystem::from_params(&params(&["friction.model=xu_ehl"])).unwrap();
+    let omega = rpm_to_rad_per_s(4875.0);
+    assert_eq!(
+        StageGrid::evaluation_speed(&ToothBasis::new(&ehl), omega),
+        omega
+    );
+    assert_ne!(node_maps(&ehl, omega, 1.0), node_maps(&ehl, omega, omega));
 }

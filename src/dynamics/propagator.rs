@@ -93,13 +93,31 @@ impl CycleTable {
     /// Build the table at pinion speed Ω_p (rad/s) from the stage points of
     /// `grid` (its torque; evaluated at Ω_p, or speed-free).
     pub fn from_grid(grid: &StageGrid, omega_p: f64, dense: bool) -> Self {
+        Self::from_grid_reusing(grid, omega_p, dense, None)
+    }
+
+    /// [`Self::from_grid`] writing into the storage of a table no longer
+    /// needed (a fresh ~1 MB allocation per build costs as much again in
+    /// page faults).
+    pub fn from_grid_reusing(
+        grid: &StageGrid,
+        omega_p: f64,
+        dense: bool,
+        recycled: Option<CycleTable>,
+    ) -> Self {
         let pair = &grid.basis.base.mesh.pair;
         let mesh_frequency =
             f64::from(pair.spec.pinion.teeth) * omega_p / (2.0 * std::f64::consts::PI);
         let steps = grid.steps.clone();
         let cols = N + grid.forced;
         let count = steps.len();
-        let (mut maps, mut hermite) = (Vec::new(), Vec::new());
+        let (mut maps, mut hermite, mut buckets) = match recycled {
+            Some(t) => (t.maps, t.hermite, t.buckets),
+            None => Default::default(),
+        };
+        maps.clear();
+        hermite.clear();
+        buckets.clear();
         if dense {
             hermite.reserve_exact(count * cols);
         } else {
@@ -112,30 +130,27 @@ impl CycleTable {
                 m
             }));
         }
-        step_columns(grid, omega_p, mesh_frequency, |_, rec| {
-            for j in 0..cols {
-                if !dense {
-                    maps.push(rec.end.column(j));
-                    continue;
-                }
-                let mut block = [0.0; HERMITE_ROWS];
-                block[..N].copy_from_slice(&rec.start.column(j));
-                block[N..2 * N].copy_from_slice(&rec.end.column(j));
-                for r in 0..DOF {
-                    block[2 * N + r] = rec.acc_start[r * cols + j];
-                    block[2 * N + DOF + r] = rec.acc_end[r * cols + j];
-                }
-                hermite.push(block);
+        step_columns(grid, omega_p, mesh_frequency, |blocks| {
+            if dense {
+                hermite.extend_from_slice(blocks);
+            } else {
+                maps.extend(blocks.iter().map(|b| {
+                    let mut x = [0.0; N];
+                    x.copy_from_slice(&b[N..2 * N]);
+                    x
+                }));
             }
         });
+        // buckets[i]: the last step starting at or before τ̄ = i / b.
         let b = 4 * count;
-        let buckets = (0..b)
-            .map(|i| {
-                let tau = i as f64 / b as f64;
-                let idx = steps.partition_point(|s| s.start <= tau);
-                idx.saturating_sub(1) as u32
-            })
-            .collect();
+        let mut idx = 0;
+        buckets.extend((0..b).map(|i| {
+            let tau = i as f64 / b as f64;
+            while idx < count && steps[idx].start <= tau {
+                idx += 1;
+            }
+            idx.saturating_sub(1) as u32
+        }));
         CycleTable {
             omega_p,
             torque_nm: grid.torque_nm,

@@ -239,7 +239,7 @@ impl Simulator<'_> {
         let cached = self.table.take();
         let table = match cached {
             Some(t) if t.omega_p == omega && t.torque_nm == torque => t,
-            _ => {
+            recycled => {
                 let steps = self
                     .table_steps(omega)
                     .expect("the caller checked the grid size");
@@ -260,7 +260,7 @@ impl Simulator<'_> {
                         StageGrid::build(basis, torque, omega_eval, steps)
                     }
                 };
-                let table = CycleTable::from_grid(&grid, omega, true);
+                let table = CycleTable::from_grid_reusing(&grid, omega, true, recycled);
                 self.stages.replace(Some(grid));
                 table
             }

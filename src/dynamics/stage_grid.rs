@@ -15,8 +15,9 @@
 //! torque serves every speed: φ(Ω_p) = φ_e + (Ω_p / Ω_eval) φ_ė.
 
 use super::coefficients::MeshCoefficients;
-use super::equations::{motion, State, DOF, XI, X_G, X_P};
+use super::equations::{motion, State, DOF, XI, X_G, X_P, Y_G, Y_P};
 use super::grid::{cycle_events, period_steps, Step};
+use super::propagator::{HERMITE_ROWS, N};
 use super::tooth_basis::ToothBasis;
 use std::sync::Arc;
 
@@ -175,108 +176,173 @@ impl StageGrid {
     }
 }
 
-/// Columns of states in structure-of-arrays form: entry (r, j) at `r·cols + j`
-/// for coordinate r of column j (positions and rates apart).
-#[derive(Debug, Clone)]
-pub(super) struct Columns {
-    pub cols: usize,
-    pub pos: Vec<f64>,
-    pub vel: Vec<f64>,
+/// One coordinate's entries across the columns, padded to C (the padding
+/// columns stay zero).
+type Row<const C: usize> = [f64; C];
+
+/// Columns of states in structure-of-arrays form: `pos[r][j]`, `vel[r][j]`
+/// for coordinate r of column j. Fixed sizes let the compiler vectorise the
+/// column loops without bounds checks or remainders.
+#[derive(Debug, Clone, Copy)]
+struct Columns<const C: usize> {
+    pos: [Row<C>; DOF],
+    vel: [Row<C>; DOF],
 }
 
-impl Columns {
-    fn zeros(cols: usize) -> Self {
-        Columns {
-            cols,
-            pos: vec![0.0; DOF * cols],
-            vel: vec![0.0; DOF * cols],
-        }
-    }
-
-    /// Column j as a flat state [positions, rates].
-    pub fn column(&self, j: usize) -> [f64; 2 * DOF] {
-        let mut v = [0.0; 2 * DOF];
-        for r in 0..DOF {
-            v[r] = self.pos[r * self.cols + j];
-            v[DOF + r] = self.vel[r * self.cols + j];
-        }
-        v
-    }
-}
-
-/// z̈ of every column (positions `pos`, rates `vel`) at one stage point into
-/// `out`; `phi` is the forcing of the forced columns there (DOF × forced).
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn column_acc(
+/// z̈ of every column at one stage point; `phi` is each column's forcing
+/// (zero but for the forced columns).
+#[inline(always)]
+fn column_acc<const C: usize>(
     grid: &StageGrid,
     rows: &MeshRows,
-    phi: &[f64],
-    cols: usize,
-    pos: &[f64],
-    vel: &[f64],
-    delta: &mut [f64],
-    out: &mut [f64],
-) {
-    let half = cols;
-    let (d, dr) = delta.split_at_mut(half);
-    for j in 0..cols {
-        d[j] = pos[XI * cols + j] + pos[X_P * cols + j] - pos[X_G * cols + j];
-        dr[j] = vel[XI * cols + j] + vel[X_P * cols + j] - vel[X_G * cols + j];
+    phi: &[Row<C>; DOF],
+    pos: &[Row<C>; DOF],
+    vel: &[Row<C>; DOF],
+) -> [Row<C>; DOF] {
+    let (mut d, mut dr) = ([0.0; C], [0.0; C]);
+    for j in 0..C {
+        d[j] = pos[XI][j] + pos[X_P][j] - pos[X_G][j];
+        dr[j] = vel[XI][j] + vel[X_P][j] - vel[X_G][j];
     }
-    let forced = grid.forced;
+    let mut out = [[0.0; C]; DOF];
     for r in 0..DOF {
         let (a, b, k, c) = (rows.alpha[r], rows.beta[r], grid.kappa[r], grid.gamma[r]);
-        let row = r * cols;
-        let (o, p, v) = (
-            &mut out[row..row + cols],
-            &pos[row..row + cols],
-            &vel[row..row + cols],
-        );
-        for j in 0..cols {
-            o[j] = a * d[j] + b * dr[j] + k * p[j] + c * v[j];
+        for j in 0..C {
+            out[r][j] = a * d[j] + b * dr[j] + k * pos[r][j] + c * vel[r][j] + phi[r][j];
         }
-        for (o, f) in o[2 * DOF..]
-            .iter_mut()
-            .zip(&phi[r * forced..(r + 1) * forced])
-        {
-            *o += f;
+    }
+    out
+}
+
+/// `x + a·d`, entry by entry.
+#[inline(always)]
+fn axpy<const C: usize>(x: &[Row<C>; DOF], a: f64, d: &[Row<C>; DOF]) -> [Row<C>; DOF] {
+    let mut out = [[0.0; C]; DOF];
+    for r in 0..DOF {
+        for j in 0..C {
+            out[r][j] = x[r][j] + a * d[r][j];
         }
+    }
+    out
+}
+
+/// The four unit columns of y_p and y_g (columns of z). They never see the
+/// mesh: y is no part of δ, and only the friction force (a function of δ)
+/// reaches y, so such a column stays zero outside its own y row, where it
+/// moves as the bearing oscillator z̈ = κ z + γ ż. [`step_columns`] steps
+/// them as such (the same RK4 values for a third of the work).
+const Y_COLUMNS: [usize; 4] = [Y_P, Y_G, DOF + Y_P, DOF + Y_G];
+
+/// RK4 of one y unit column: (z, ż) of its row and z̈ at the step start.
+#[derive(Debug, Clone, Copy)]
+struct Oscillator {
+    row: usize,
+    z: f64,
+    rate: f64,
+    acc: f64,
+}
+
+impl Oscillator {
+    fn acc_of(grid: &StageGrid, row: usize, z: f64, rate: f64) -> f64 {
+        grid.kappa[row] * z + grid.gamma[row] * rate
+    }
+
+    /// One RK4 step of h seconds; returns the end state and z̈ there.
+    fn step(&self, grid: &StageGrid, h: f64) -> Oscillator {
+        let (k, z, v, a1) = (self.row, self.z, self.rate, self.acc);
+        let half = 0.5 * h;
+        let v2 = v + half * a1;
+        let a2 = Self::acc_of(grid, k, z + half * v, v2);
+        let v3 = v + half * a2;
+        let a3 = Self::acc_of(grid, k, z + half * v2, v3);
+        let v4 = v + h * a3;
+        let a4 = Self::acc_of(grid, k, z + h * v3, v4);
+        let z1 = z + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4);
+        let v1 = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+        Oscillator {
+            row: k,
+            z: z1,
+            rate: v1,
+            acc: Self::acc_of(grid, k, z1, v1),
+        }
+    }
+
+    /// Its part of a dense-output block [x start, x end, z̈ start, z̈ end].
+    fn write(&self, end: &Oscillator, block: &mut [f64; HERMITE_ROWS]) {
+        *block = [0.0; HERMITE_ROWS];
+        let r = self.row;
+        block[r] = self.z;
+        block[DOF + r] = self.rate;
+        block[N + r] = end.z;
+        block[N + DOF + r] = end.rate;
+        block[2 * N + r] = self.acc;
+        block[2 * N + DOF + r] = end.acc;
     }
 }
 
-/// What the stepper reports after step s: the columns at its start and end
-/// and z̈ of every column there (DOF × cols, the [`Columns`] layout).
-pub(super) struct StepRecord<'a> {
-    pub start: &'a Columns,
-    pub end: &'a Columns,
-    pub acc_start: &'a [f64],
-    pub acc_end: &'a [f64],
-}
-
-/// RK4 on the grid of a [`StageGrid`] at pinion speed Ω_p, every column at
-/// once: the unit columns [I | 0] (the transition) and the forced columns
-/// [0 | 1] (the mesh-periodic response and one per basis term).
+/// RK4 on the grid of a [`StageGrid`] at pinion speed Ω_p, every column of
+/// z at once: the unit columns [I | 0] (the transition) and the forced
+/// columns [0 | 1] (the mesh-periodic response and one per basis term).
+/// After each step, `record` gets per column j of z the block [x at the
+/// step's start, x at its end, z̈ at its start, z̈ at its end].
 pub(super) fn step_columns(
     grid: &StageGrid,
     omega_p: f64,
     mesh_frequency: f64,
-    mut record: impl FnMut(usize, StepRecord<'_>),
-) -> Columns {
-    let forced = grid.forced;
-    let cols = 2 * DOF + forced;
-    let n = DOF * cols;
-    let rate_scale = omega_p / grid.omega_eval;
-    let mut x = Columns::zeros(cols);
-    for r in 0..DOF {
-        x.pos[r * cols + r] = 1.0;
-        x.vel[r * cols + DOF + r] = 1.0;
+    mut record: impl FnMut(&[[f64; HERMITE_ROWS]]),
+) {
+    let record: &mut dyn FnMut(&[[f64; HERMITE_ROWS]]) = &mut record;
+    let f = omega_p / grid.omega_eval;
+    // Six unit columns of ξ, x_p, x_g and the forced ones, at most
+    // 6 + 1 + 4 slots × 2 surfaces × 2 = 23.
+    let full = 2 * DOF - Y_COLUMNS.len() + grid.forced;
+    match full.next_multiple_of(4) {
+        8 => step_padded::<8>(grid, f, mesh_frequency, record),
+        12 => step_padded::<12>(grid, f, mesh_frequency, record),
+        16 => step_padded::<16>(grid, f, mesh_frequency, record),
+        20 => step_padded::<20>(grid, f, mesh_frequency, record),
+        24 => step_padded::<24>(grid, f, mesh_frequency, record),
+        _ => panic!("{full} columns: more basis terms than pair slots allow"),
     }
-    let mut next = Columns::zeros(cols);
-    let mut delta = vec![0.0; 2 * cols];
-    let mut phi: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; DOF * forced]);
-    let [mut a1, mut a2, mut a3, mut a4, mut a_end] = std::array::from_fn(|_| vec![0.0; n]);
-    let [mut p_stage, mut v2, mut v3, mut v4] = std::array::from_fn(|_| vec![0.0; n]);
+}
+
+/// [`step_columns`] with the columns but the y ones padded to C; `rate_scale`
+/// is Ω_p / Ω_eval, the factor on the φ_ė forcing.
+fn step_padded<const C: usize>(
+    grid: &StageGrid,
+    rate_scale: f64,
+    mesh_frequency: f64,
+    record: &mut dyn FnMut(&[[f64; HERMITE_ROWS]]),
+) {
+    let forced = grid.forced;
+    let cols = N + forced;
+    // Column i of the padded set is column full[i] of z.
+    let full: Vec<usize> = (0..cols).filter(|j| !Y_COLUMNS.contains(j)).collect();
+    let first_forced = full.len() - forced;
+    let mut x = Columns::<C> {
+        pos: [[0.0; C]; DOF],
+        vel: [[0.0; C]; DOF],
+    };
+    for (i, &j) in full.iter().enumerate().take(first_forced) {
+        if j < DOF {
+            x.pos[j][i] = 1.0;
+        } else {
+            x.vel[j - DOF][i] = 1.0;
+        }
+    }
+    let mut ys = Y_COLUMNS.map(|j| {
+        let row = j % DOF;
+        let (z, rate) = if j < DOF { (1.0, 0.0) } else { (0.0, 1.0) };
+        Oscillator {
+            row,
+            z,
+            rate,
+            acc: Oscillator::acc_of(grid, row, z, rate),
+        }
+    });
+    let mut blocks = vec![[0.0; HERMITE_ROWS]; cols];
+    let mut phi = [[[0.0; C]; DOF]; 3];
+    let mut a_end = [[0.0; C]; DOF];
     for s in 0..grid.steps.len() {
         let step = grid.steps[s];
         for (q, phi) in phi.iter_mut().enumerate() {
@@ -284,58 +350,51 @@ pub(super) fn step_columns(
                 let at = ((3 * s + q) * forced + f) * 2;
                 let (e, rate) = (&grid.forcing[at], &grid.forcing[at + 1]);
                 for r in 0..DOF {
-                    phi[r * forced + f] = e[r] + rate_scale * rate[r];
+                    phi[r][first_forced + f] = e[r] + rate_scale * rate[r];
                 }
             }
         }
         let rows = &grid.rows[s];
-        if s == 0 || step.seg_start == step.start {
-            column_acc(
-                grid, &rows[0], &phi[0], cols, &x.pos, &x.vel, &mut delta, &mut a1,
-            );
+        let a1 = if s == 0 || step.seg_start == step.start {
+            column_acc(grid, &rows[0], &phi[0], &x.pos, &x.vel)
         } else {
-            std::mem::swap(&mut a1, &mut a_end);
-        }
+            a_end
+        };
         let h = (step.end - step.start) / mesh_frequency;
         let half = 0.5 * h;
-        for i in 0..n {
-            p_stage[i] = x.pos[i] + half * x.vel[i];
-            v2[i] = x.vel[i] + half * a1[i];
+        let v2 = axpy(&x.vel, half, &a1);
+        let a2 = column_acc(grid, &rows[1], &phi[1], &axpy(&x.pos, half, &x.vel), &v2);
+        let v3 = axpy(&x.vel, half, &a2);
+        let a3 = column_acc(grid, &rows[1], &phi[1], &axpy(&x.pos, half, &v2), &v3);
+        let v4 = axpy(&x.vel, h, &a3);
+        let a4 = column_acc(grid, &rows[2], &phi[2], &axpy(&x.pos, h, &v3), &v4);
+        let mut next = x;
+        for r in 0..DOF {
+            for j in 0..C {
+                next.pos[r][j] = x.pos[r][j]
+                    + h / 6.0 * (x.vel[r][j] + 2.0 * v2[r][j] + 2.0 * v3[r][j] + v4[r][j]);
+                next.vel[r][j] =
+                    x.vel[r][j] + h / 6.0 * (a1[r][j] + 2.0 * a2[r][j] + 2.0 * a3[r][j] + a4[r][j]);
+            }
         }
-        column_acc(
-            grid, &rows[1], &phi[1], cols, &p_stage, &v2, &mut delta, &mut a2,
-        );
-        for i in 0..n {
-            p_stage[i] = x.pos[i] + half * v2[i];
-            v3[i] = x.vel[i] + half * a2[i];
+        a_end = column_acc(grid, &rows[2], &phi[2], &next.pos, &next.vel);
+        for (i, &j) in full.iter().enumerate() {
+            let b = &mut blocks[j];
+            for r in 0..DOF {
+                b[r] = x.pos[r][i];
+                b[DOF + r] = x.vel[r][i];
+                b[N + r] = next.pos[r][i];
+                b[N + DOF + r] = next.vel[r][i];
+                b[2 * N + r] = a1[r][i];
+                b[2 * N + DOF + r] = a_end[r][i];
+            }
         }
-        column_acc(
-            grid, &rows[1], &phi[1], cols, &p_stage, &v3, &mut delta, &mut a3,
-        );
-        for i in 0..n {
-            p_stage[i] = x.pos[i] + h * v3[i];
-            v4[i] = x.vel[i] + h * a3[i];
+        for (y, &j) in ys.iter_mut().zip(&Y_COLUMNS) {
+            let end = y.step(grid, h);
+            y.write(&end, &mut blocks[j]);
+            *y = end;
         }
-        column_acc(
-            grid, &rows[2], &phi[2], cols, &p_stage, &v4, &mut delta, &mut a4,
-        );
-        for i in 0..n {
-            next.pos[i] = x.pos[i] + h / 6.0 * (x.vel[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
-            next.vel[i] = x.vel[i] + h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
-        }
-        column_acc(
-            grid, &rows[2], &phi[2], cols, &next.pos, &next.vel, &mut delta, &mut a_end,
-        );
-        std::mem::swap(&mut x, &mut next);
-        record(
-            s,
-            StepRecord {
-                start: &next,
-                end: &x,
-                acc_start: &a1,
-                acc_end: &a_end,
-            },
-        );
+        record(&blocks);
+        x = next;
     }
-    x
 }
