@@ -58,51 +58,49 @@ impl<const N: usize> OrderTracker<N> {
     /// channel over the last whole window (None until the window is full):
     /// X_n = (2/C) ∫ y(Φ) e^{−2πi nΦ} dΦ over the last C mesh cycles, by the
     /// trapezoidal rule on the samples' own phases (the DFT itself when the
-    /// speed is constant), so no resampling filter colours the harmonics.
+    /// speed is constant), so no resampling filter colours the harmonics. The
+    /// rule is summed point by point, each point weighted by half the phase
+    /// span of its two neighbours.
     pub fn mesh_harmonics(&self, count: usize) -> Option<Vec<[Complex<f64>; N]>> {
         if !self.is_full() {
             return None;
         }
         let end = self.samples.back()?.phase;
         let start = end - self.cycles as f64;
+        // The window's points: its start, interpolated between the samples
+        // around it, then every sample from the first after it.
+        let k = self.samples.partition_point(|s| s.phase < start);
+        let opening = (k > 0 && self.samples[k].phase > start).then(|| {
+            let (a, b) = (&self.samples[k - 1], &self.samples[k]);
+            let w = (start - a.phase) / (b.phase - a.phase);
+            let values: [f64; N] =
+                std::array::from_fn(|c| a.values[c] + w * (b.values[c] - a.values[c]));
+            (start, values)
+        });
+        let points = opening
+            .into_iter()
+            .chain(self.samples.range(k..).map(|s| (s.phase, s.values)));
         let mut acc = vec![[Complex::new(0.0, 0.0); N]; count];
-        let twiddles = |phase: f64| {
+        let mut add = |phase: f64, values: &[f64; N], weight: f64| {
             let base = Complex::from_polar(1.0, -2.0 * std::f64::consts::PI * phase.fract());
             let mut tw = base;
-            let mut out = Vec::with_capacity(count);
-            for _ in 0..count {
-                out.push(tw);
+            for row in acc.iter_mut() {
+                for (a, v) in row.iter_mut().zip(values) {
+                    *a += tw * (weight * v);
+                }
                 tw *= base;
             }
-            out
         };
-        let mut prev: Option<(f64, [f64; N], Vec<Complex<f64>>)> = None;
-        for (i, s) in self.samples.iter().enumerate() {
-            let next = self.samples.get(i + 1);
-            if s.phase < start && next.is_some_and(|b| b.phase <= start) {
-                continue;
+        let (mut before, mut current): (Option<f64>, Option<(f64, [f64; N])>) = (None, None);
+        for (phase, values) in points {
+            if let Some((p, v)) = current {
+                add(p, &v, 0.5 * (phase - before.unwrap_or(p)));
+                before = Some(p);
             }
-            // The first point is the window start, interpolated.
-            let (phase, values) = if s.phase < start {
-                let b = next.expect("checked above");
-                let w = (start - s.phase) / (b.phase - s.phase);
-                (
-                    start,
-                    std::array::from_fn(|c| s.values[c] + w * (b.values[c] - s.values[c])),
-                )
-            } else {
-                (s.phase, s.values)
-            };
-            let tw = twiddles(phase);
-            if let Some((p0, v0, tw0)) = &prev {
-                let h = 0.5 * (phase - p0);
-                for (n, row) in acc.iter_mut().enumerate() {
-                    for (c, a) in row.iter_mut().enumerate() {
-                        *a += (tw0[n] * v0[c] + tw[n] * values[c]) * h;
-                    }
-                }
-            }
-            prev = Some((phase, values, tw));
+            current = Some((phase, values));
+        }
+        if let Some((p, v)) = current {
+            add(p, &v, 0.5 * (p - before.unwrap_or(p)));
         }
         let scale = 2.0 / self.cycles as f64;
         for row in acc.iter_mut() {
