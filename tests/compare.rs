@@ -517,3 +517,25 @@ fn the_benchmark_compares_its_synthetic_run_correctly() {
     assert!(delay.abs() < 0.5, "{line}");
     assert!((got - want).abs() < 0.05, "{line}");
 }
+
+#[test]
+fn headerless_blocks_follow_on_by_their_count_of_samples() {
+    use gearnoise::compare::signal::BlockCount;
+    // 256-sample blocks at 25.6 kHz (10 ms), received with up to 3 ms of jitter.
+    let mut count = BlockCount::default();
+    let jitter = [0.0, 0.003, 0.001, 0.0025, 0.0];
+    let starts: Vec<f64> = jitter
+        .iter()
+        .enumerate()
+        .map(|(k, j)| count.start(1.0 + 0.01 * (k + 1) as f64 + j, 256, 25_600.0))
+        .collect();
+    // The first ends when received; the others follow on exactly.
+    for (k, s) in starts.iter().enumerate() {
+        assert!(
+            (s - (1.0 + 0.01 * k as f64)).abs() < 1e-12,
+            "block {k}: {s}"
+        );
+    }
+    // After a 1 s gap the count restarts at the receive time.
+    assert!((count.start(2.5, 256, 25_600.0) - 2.49).abs() < 1e-12);
+}

@@ -337,6 +337,15 @@ fn bad_input_is_rejected_and_reported_and_missing_input_goes_stale() {
     );
 }
 
+/// The largest value of a diagnostics key (a counter) over the reports.
+fn max_value(diagnostics: &[&Value], key: &str) -> u64 {
+    diagnostics
+        .iter()
+        .filter_map(|d| d["values"][key].as_str()?.parse::<u64>().ok())
+        .max()
+        .unwrap_or(0)
+}
+
 fn counts(bag: &Path) -> std::collections::BTreeMap<String, u64> {
     let r = BagReader::open(bag).unwrap_or_else(|e| panic!("{}: {e}", bag.display()));
     r.topics()
@@ -368,18 +377,23 @@ fn sigint_and_sigterm_finish_the_recording() {
         assert!(c["/diagnostics"] >= 1, "SIG{sig}: {c:?}");
         let err = stderr(dir, "node");
         assert!(err.contains("recording:"), "SIG{sig}: {err}");
-        // Independent readers decode every message and agree on the counts.
-        let want: serde_json::Map<String, Value> = c
-            .iter()
-            .filter(|(_, n)| **n > 0)
-            .map(|(t, n)| (t.clone(), (*n).into()))
-            .collect();
-        let file = bag.join("bag_0.mcap");
-        let m = common::python::run_script("read_mcap.py", &[&file]);
-        assert_eq!(m["counts"], Value::Object(want.clone()), "SIG{sig}: mcap");
-        let r = common::python::run_script("read_rosbags.py", &[&bag]);
-        assert_eq!(r["any_counts"], Value::Object(want), "SIG{sig}: rosbags");
+        independent_readers_agree(&bag, &c, &format!("SIG{sig}"));
     }
+}
+
+/// The Python `mcap` (+ `mcap-ros2-support`) and `rosbags` readers decode every
+/// message of the bag directory `bag` (one file, `bag_0.mcap`) and count `c`.
+fn independent_readers_agree(bag: &Path, c: &std::collections::BTreeMap<String, u64>, label: &str) {
+    let want: serde_json::Map<String, Value> = c
+        .iter()
+        .filter(|(_, n)| **n > 0)
+        .map(|(t, n)| (t.clone(), (*n).into()))
+        .collect();
+    let file = bag.join("bag_0.mcap");
+    let m = common::python::run_script("read_mcap.py", &[&file]);
+    assert_eq!(m["counts"], Value::Object(want.clone()), "{label}: mcap");
+    let r = common::python::run_script("read_rosbags.py", &[bag]);
+    assert_eq!(r["any_counts"], Value::Object(want), "{label}: rosbags");
 }
 
 #[test]
@@ -476,16 +490,7 @@ fn ros_args_name_namespace_remap_parameters_and_parameter_services() {
         3.0,
         &["probe", "--publish", "1.5", "--shaft-topic", "/rig/shaft"],
     );
-    let rejected = of(&out, "diagnostics")
-        .iter()
-        .filter_map(|d| {
-            d["values"]["rejected.shaft_state.speed_rpm"]
-                .as_str()?
-                .parse::<u64>()
-                .ok()
-        })
-        .max()
-        .unwrap_or(0);
+    let rejected = max_value(&of(&out, "diagnostics"), "rejected.shaft_state.speed_rpm");
     assert!(
         rejected >= 100,
         "speed above the new limit accepted: {rejected} rejections"
@@ -1018,16 +1023,7 @@ fn live_comparison_recovers_a_known_gain_and_counts_bad_measured_messages() {
         );
     }
     let diag = of(&out, "diagnostics");
-    let bad = diag
-        .iter()
-        .filter_map(|d| {
-            d["values"]["compare.bad_measured_messages"]
-                .as_str()?
-                .parse::<u64>()
-                .ok()
-        })
-        .max()
-        .unwrap_or(0);
+    let bad = max_value(&diag, "compare.bad_measured_messages");
     assert!(bad >= 5, "bad measured messages {bad}: {diag:#?}");
     assert!(
         diag.iter().any(|d| d["level"] == 1
@@ -1042,4 +1038,24 @@ fn live_comparison_recovers_a_known_gain_and_counts_bad_measured_messages() {
         c["/gearnoise/harmonic_comparison"] as usize >= cmp.len() / 2,
         "{c:?}"
     );
+    // The measured stream is recorded as received (the empty blocks too) ...
+    let received = max_value(&diag, "compare.measured_messages");
+    assert!(
+        received > 20 && c["/rig/accel"] >= received,
+        "{received} received: {c:?}"
+    );
+    independent_readers_agree(&bag, &c, "live comparison");
+    // ... so the run compares offline, measured against the recorded prediction.
+    let out = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
+        .args(["compare", &bag_s, "--measured", "/rig/accel:data"])
+        .args(["--sample-rate", "51200", "--json"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let offline: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for h in offline["harmonics"].as_array().unwrap() {
+        let d = h["difference_db"].as_f64().unwrap();
+        assert!((d - want).abs() < 0.5, "offline {h}, want {want:.2} dB");
+    }
 }

@@ -3,7 +3,9 @@
 //! message, stamped with the message's `header.stamp` (or its log time when
 //! it has no header); a numeric array gives a block of samples, the first at
 //! the stamp, spaced by the block's sample-rate field (`sample_rate_hz` when
-//! the type has one) or by a given sample rate.
+//! the type has one) or by a given sample rate; blocks without a header are
+//! placed by [`BlockCount`] (ending at their log time, then by the count of
+//! samples).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -270,6 +272,34 @@ impl FieldReader {
     }
 }
 
+/// A headerless block further than this from where the count of samples puts it
+/// (a gap, a restart of the publisher) restarts the count at its receive time, s.
+pub const MAX_COUNT_DRIFT_S: f64 = 0.25;
+
+/// Where the blocks of a stream without `header.stamp` start: a block ends
+/// when it is received, and the next follows on by the count of samples
+/// (exact spacing, whatever the receive jitter) while that stays within
+/// [`MAX_COUNT_DRIFT_S`] of its own receive time. The same rule live (the
+/// node's comparison) and offline (`compare` on the recording).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BlockCount {
+    /// Where the count has reached, s.
+    counted: Option<f64>,
+}
+
+impl BlockCount {
+    /// The start (s) of a block of `samples` samples at `fs` Hz received at `received` s.
+    pub fn start(&mut self, received: f64, samples: usize, fs: f64) -> f64 {
+        let duration = samples as f64 / fs;
+        let start = match self.counted {
+            Some(c) if (c + duration - received).abs() <= MAX_COUNT_DRIFT_S => c,
+            _ => received - duration,
+        };
+        self.counted = Some(start + duration);
+        start
+    }
+}
+
 /// Reads every requested stream in one pass over the bag at `path`.
 pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>, CompareError> {
     let reader = BagReader::open(path).map_err(CompareError::Bag)?;
@@ -308,6 +338,7 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
             ..RawStream::default()
         })
         .collect();
+    let mut counts = vec![BlockCount::default(); requests.len()];
     for msg in reader.messages() {
         let msg = msg.map_err(CompareError::Bag)?;
         let Some(topic_jobs) = jobs.get_mut(&msg.topic.topic) else {
@@ -315,7 +346,12 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
         };
         for (slot, field) in topic_jobs.iter_mut() {
             let piece = field.read(&msg.data)?;
-            let stamp = piece.stamp.unwrap_or(msg.log_time as f64 * 1e-9);
+            let received = msg.log_time as f64 * 1e-9;
+            let stamp = match (piece.stamp, piece.rate) {
+                (Some(s), _) => s,
+                (None, Some(fs)) => counts[*slot].start(received, piece.values.len(), fs),
+                (None, None) => received,
+            };
             let stream = &mut out[*slot];
             let start = stream.values.len();
             stream.values.extend_from_slice(&piece.values);

@@ -254,9 +254,15 @@ pub fn write_bag(
                 float32_multi_array_payload(&scaled)
             }
         };
-        // Without a header the stream is stamped by its log time: the block start.
+        // Logged when received, once its last sample is in: a block without a
+        // header ends at its log time (publish time = the stamp, or the log time).
         let start = ns(shifted.start_time);
-        w.write(meas, start, start, &payload)?;
+        let end = ns(shifted.start_time + len as f64 / b.sample_rate_hz);
+        let publish = match topic {
+            MeasuredTopic::VibrationBlock(_) => start,
+            MeasuredTopic::Float32Blocks { .. } => end,
+        };
+        w.write(meas, end, publish, &payload)?;
     }
     w.finish()
 }

@@ -26,6 +26,7 @@ pub struct SessionRecorder {
     harmonics: TopicId,
     diagnostics: TopicId,
     comparison: Option<TopicId>,
+    measured: Option<TopicId>,
 }
 
 /// The writer options the `record.*` parameters describe.
@@ -96,6 +97,7 @@ impl SessionRecorder {
             harmonics,
             diagnostics,
             comparison: None,
+            measured: None,
         })
     }
 
@@ -107,6 +109,34 @@ impl SessionRecorder {
         )?)?;
         self.comparison = Some(id);
         Ok(())
+    }
+
+    /// Adds the live comparison's measured stream: `topic` of `type_name`
+    /// (`pkg/msg/Type`), with the QoS of the node's reader.
+    pub fn add_measured(&mut self, topic: &str, type_name: &str) -> Result<()> {
+        let schema_text = ros2msg_schema(type_name)
+            .map_err(|e| Error::recording(topic, None, format!("schema of {type_name}: {e}")))?;
+        let id = self.writer.add_topic(&TopicSpec {
+            topic: topic.to_string(),
+            type_name: type_name.to_string(),
+            schema_text,
+            qos_profiles: topics::measured_qos().rosbag2_yaml(),
+        })?;
+        self.measured = Some(id);
+        Ok(())
+    }
+
+    /// Record a measured message (its CDR payload) received at `receive_ns`,
+    /// stamped `stamp` (publish time = the receive time for a headerless type;
+    /// after [`Self::add_measured`]).
+    pub fn measured(&mut self, payload: &[u8], receive_ns: u64, stamp: Option<Time>) -> Result<()> {
+        match self.measured {
+            Some(id) => {
+                let publish = stamp.map_or(receive_ns, stamp_ns);
+                self.writer.write(id, receive_ns, publish, payload)
+            }
+            None => Ok(()),
+        }
     }
 
     /// Record a comparison published at `log_ns` (after [`Self::add_comparison`]).

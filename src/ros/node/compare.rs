@@ -8,23 +8,22 @@ use ros2_client::dds::rustdds::mio1::event::Source;
 use ros2_client::{Node, Subscription};
 
 use super::topics::subscription;
-use crate::compare::signal::{FieldReader, Piece, Request, Sampling, Scaling, StreamSpec};
+use crate::compare::signal::{
+    BlockCount, FieldReader, Piece, Request, Sampling, Scaling, StreamSpec,
+};
 use crate::compare::{unit_scale, LiveComparison};
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
 use crate::pipeline::VibrationData;
 use crate::ros::{
     ros2msg_schema, to_cdr_payload, AccelStamped, DiagnosticArray, DiagnosticStatus,
-    Float64MultiArray, HarmonicComparison, HarmonicSpl, Imu, KeyValue, RosMessage, VibrationBlock,
+    Float64MultiArray, HarmonicComparison, HarmonicSpl, Imu, KeyValue, RosMessage, Time,
+    VibrationBlock,
 };
 use crate::session::topics::measured_qos;
 
 /// The predicted channels `compare.predicted_field` may name, in [`LiveComparison`] order.
 const CHANNELS: [&str; 4] = ["accel_px", "accel_py", "accel_gx", "accel_gy"];
-
-/// A headerless block further than this from where the count of samples puts it
-/// (a gap, a restart of the publisher) restarts the count at its receive time, s.
-const MAX_COUNT_DRIFT_S: f64 = 0.25;
 
 /// The live comparison the `compare.*` parameters ask for.
 #[derive(Debug, Clone)]
@@ -100,13 +99,20 @@ pub enum MeasuredSubscription {
     VibrationBlock(Subscription<VibrationBlock>),
 }
 
+/// A measured message as its CDR payload and its header stamp (None for a
+/// headerless type), or why it could not be decoded.
+pub type MeasuredPayload = std::result::Result<(Vec<u8>, Option<Time>), String>;
+
 fn take_all<M: RosMessage + serde::Serialize + 'static>(
     sub: &Subscription<M>,
-    f: &mut impl FnMut(std::result::Result<Vec<u8>, String>),
+    stamp: fn(&M) -> Option<Time>,
+    f: &mut impl FnMut(MeasuredPayload),
 ) {
     for _ in 0..100_000 {
         match sub.take() {
-            Ok(Some((m, _))) => f(to_cdr_payload(&m).map_err(|e| e.to_string())),
+            Ok(Some((m, _))) => f(to_cdr_payload(&m)
+                .map(|p| (p, stamp(&m)))
+                .map_err(|e| e.to_string())),
             Ok(None) => return,
             Err(e) => f(Err(format!("undecodable message: {e:?}"))),
         }
@@ -136,13 +142,13 @@ impl MeasuredSubscription {
         })
     }
 
-    /// Every waiting message as its CDR payload (or why it could not be decoded).
-    pub fn drain(&self, mut f: impl FnMut(std::result::Result<Vec<u8>, String>)) {
+    /// Every waiting message as its CDR payload and stamp (or why it could not be decoded).
+    pub fn drain(&self, mut f: impl FnMut(MeasuredPayload)) {
         match self {
-            Self::Imu(s) => take_all(s, &mut f),
-            Self::AccelStamped(s) => take_all(s, &mut f),
-            Self::Float64MultiArray(s) => take_all(s, &mut f),
-            Self::VibrationBlock(s) => take_all(s, &mut f),
+            Self::Imu(s) => take_all(s, |m| Some(m.header.stamp), &mut f),
+            Self::AccelStamped(s) => take_all(s, |m| Some(m.header.stamp), &mut f),
+            Self::Float64MultiArray(s) => take_all(s, |_| None, &mut f),
+            Self::VibrationBlock(s) => take_all(s, |m| Some(m.header.stamp), &mut f),
         }
     }
 
@@ -178,8 +184,8 @@ pub struct LiveCompare {
     epoch_ns: Option<u64>,
     /// Time after the last measured sample taken, s since the epoch.
     last_t: f64,
-    /// For headerless blocks: where the count of samples has reached, s since the epoch.
-    counted: Option<f64>,
+    /// Where headerless blocks start (s since the epoch).
+    counted: BlockCount,
     stats: MeasuredStats,
     /// `bad` at the last diagnostics report.
     bad_reported: u64,
@@ -200,7 +206,7 @@ impl LiveCompare {
             ),
             epoch_ns: None,
             last_t: f64::NEG_INFINITY,
-            counted: None,
+            counted: BlockCount::default(),
             stats: MeasuredStats::default(),
             bad_reported: 0,
         }
@@ -252,17 +258,7 @@ impl LiveCompare {
         let fs = rate.unwrap_or(1.0);
         let t0 = match stamp {
             Some(s) => self.rel_s((s * 1e9).round() as i64).unwrap_or(received),
-            None => {
-                // No stamp: the block ends when it is received; later blocks follow on by
-                // the count of samples, so that the spacing stays exact.
-                let duration = values.len() as f64 / fs;
-                let start = match self.counted {
-                    Some(c) if (c + duration - received).abs() <= MAX_COUNT_DRIFT_S => c,
-                    _ => received - duration,
-                };
-                self.counted = Some(start + duration);
-                start
-            }
+            None => self.counted.start(received, values.len(), fs),
         };
         // Keep time increasing: samples at or before the last one taken are dropped.
         let skip = if t0 > self.last_t - 0.5 / fs {

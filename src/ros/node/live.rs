@@ -101,8 +101,9 @@ pub fn run(
             &names,
         )?)
     };
-    if let (Some(rec), Some(_)) = (recorder.as_mut(), &compare) {
+    if let (Some(rec), Some(c)) = (recorder.as_mut(), &compare) {
         rec.add_comparison(&names.comparison)?;
+        rec.add_measured(&ros.resolve_topic(&c.topic), &c.type_name)?;
     }
 
     let context = env.context()?;
@@ -235,7 +236,14 @@ pub fn run(
             session.receive(r);
         }
         if let Some((sub, live, _)) = comparing.as_mut() {
-            sub.drain(|payload| live.measured(payload, now));
+            sub.drain(|m| {
+                if let (Some(rec), Ok((payload, stamp))) = (recorder.as_mut(), &m) {
+                    if let Err(e) = rec.measured(payload, now, *stamp) {
+                        result = Err(e);
+                    }
+                }
+                live.measured(m.map(|(payload, _)| payload), now);
+            });
         }
         for next in changes_rx.try_iter() {
             if let Ok(s) = SessionSettings::from_params(&next) {
