@@ -196,3 +196,71 @@ fn a_new_surface_profile_takes_effect_without_a_jump_in_the_state() {
         "harmonic 2 should rise with a harmonic-2 undulation, rose {rise} dB"
     );
 }
+
+#[test]
+fn a_new_surface_switches_at_the_engagement_even_when_the_speed_changes_before_it() {
+    let mut p = ParamSet::nasa_glenn();
+    p.apply_set("operating.speed_rpm=3000").unwrap();
+    let pipe = run_steady(&p, 0.2);
+    let (t, dt) = (pipe.time(), 1.0 / 51_200.0);
+    // The block's start phase does not depend on its inputs.
+    let mut probe = pipe.clone();
+    probe.push_drive(sample(t, 3000.0, 22.6)).unwrap();
+    let BlockOutcome::Block(b) = probe.step_block() else {
+        panic!()
+    };
+    let phase0 = b.mesh_phase;
+    let engagement = phase0.floor() + 1.0;
+    let rate = |rpm: f64| 28.0 * rpm / 60.0; // mesh cycles per second
+    let to_engagement = (engagement - phase0) / rate(3000.0);
+    assert!(
+        to_engagement > 8.0 * dt,
+        "set-up: the engagement is {to_engagement} s away"
+    );
+    // The speed doubles half-way to the engagement.
+    let change = t + 0.5 * to_engagement;
+    let first_fast = ((change - t) / dt - 1e-6).ceil() as usize;
+    let phase_at = |j: usize| {
+        if j < first_fast {
+            phase0 + rate(3000.0) * j as f64 * dt
+        } else {
+            phase0
+                + rate(3000.0) * first_fast as f64 * dt
+                + rate(6000.0) * (j - first_fast) as f64 * dt
+        }
+    };
+    let expected = (0..512).find(|&j| phase_at(j) >= engagement).unwrap();
+    // The same block with and without a new (strongly undulated) pinion surface.
+    let pair = pipe.system().mesh.pair;
+    let rough = ToothSurface::uniform_sine(
+        GearSide::Pinion,
+        28,
+        gearnoise::excitation::Coordinate::Roll,
+        5e-6,
+        2.0 * std::f64::consts::PI / pair.base_pitch,
+        0.0,
+    );
+    let block = |surface: Option<ToothSurface>| {
+        let mut pipe = pipe.clone();
+        if let Some(s) = surface {
+            pipe.set_surface(s);
+        }
+        pipe.push_drive(sample(t, 3000.0, 22.6)).unwrap();
+        pipe.push_drive(sample(change, 6000.0, 22.6)).unwrap();
+        match pipe.step_block() {
+            BlockOutcome::Block(b) => b.accel[0].clone(),
+            BlockOutcome::Stale { .. } => panic!("stale"),
+        }
+    };
+    let (old, new) = (block(None), block(Some(rough)));
+    let peak = old.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let first_changed = old
+        .iter()
+        .zip(&new)
+        .position(|(a, b)| (a - b).abs() > 1e-3 * peak)
+        .expect("the new surface shows");
+    assert_eq!(
+        first_changed, expected,
+        "switched at sample {first_changed}, the engagement is at sample {expected} (speed change at {first_fast})"
+    );
+}

@@ -58,9 +58,11 @@ pub struct SimState {
     pub time: f64,
 }
 
-/// Mesh phase and pinion speed along a block with linearly varying speed.
+/// Mesh phase and pinion speed along a block with linearly varying speed:
+/// Φ(s) = Φ0 + z_p/2π ∫Ω, the closed form every caller uses, so the phases a
+/// block's samples were computed at can be told exactly.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct PhaseLaw {
+pub struct PhaseLaw {
     phase0: f64,
     /// dΦ/dt per rad/s of pinion speed: z_p / 2π.
     per_omega: f64,
@@ -72,8 +74,9 @@ pub(super) struct PhaseLaw {
 }
 
 impl PhaseLaw {
-    /// The law of a block of `span` seconds from `phase0` under `drive`.
-    pub(super) fn new(phase0: f64, teeth: u32, drive: &DriveRamp, span: f64) -> Self {
+    /// The law of a block of `span` seconds from `phase0` (mesh cycles) under
+    /// `drive`, for a `teeth`-tooth pinion.
+    pub fn new(phase0: f64, teeth: u32, drive: &DriveRamp, span: f64) -> Self {
         let omega0 = rpm_to_rad_per_s(drive.speed_start_rpm);
         let omega1 = rpm_to_rad_per_s(drive.speed_end_rpm);
         PhaseLaw {
@@ -94,7 +97,8 @@ impl PhaseLaw {
         }
     }
 
-    pub(super) fn phase(&self, s: f64) -> f64 {
+    /// Mesh phase (cycles) at `s` seconds into the block.
+    pub fn phase(&self, s: f64) -> f64 {
         self.phase0 + self.per_omega * (self.omega0 * s + 0.5 * self.alpha * s * s)
     }
 

@@ -9,7 +9,7 @@ use super::order_tracking::{OrderTracker, PhaseSample};
 use crate::acoustics::{spl_at, SplLevels, TransferFunction};
 use crate::config::ParamSet;
 use crate::dynamics::equations::{Channel, ALL_CHANNELS};
-use crate::dynamics::simulator::{PropagatorCache, SimState, Simulator};
+use crate::dynamics::simulator::{DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator};
 use crate::dynamics::GearSystem;
 use crate::error::Result;
 use crate::excitation::{GearSide, ToothSurface};
@@ -102,6 +102,19 @@ pub enum BlockOutcome {
         /// Age of the newest input at the block start, s (∞ without any input).
         input_age_s: f64,
     },
+}
+
+/// Sort block cuts by sample index and keep one per index, with the latest
+/// lookup time.
+fn sort_cuts(cuts: &mut Vec<(usize, f64)>) {
+    cuts.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    cuts.dedup_by(|later, earlier| {
+        let same = later.0 == earlier.0;
+        if same {
+            earlier.1 = earlier.1.max(later.1);
+        }
+        same
+    });
 }
 
 /// The order-tracked channels: accelerations px, py, gx, gy, then bearing
@@ -241,43 +254,28 @@ impl Pipeline {
             bearing_force: Default::default(),
             dte_um: Vec::with_capacity(n),
         };
-        // A pending profile switches at the first sample at or after the next engagement.
-        let split = if self.pending.is_empty() {
-            n
-        } else {
-            let next = self.sim.phase.floor() + 1.0;
-            let mean_rate = f64::from(self.system.mesh.pair.spec.pinion.teeth)
-                * 0.5
-                * (ramp.speed_start_rpm + ramp.speed_end_rpm)
-                / 60.0;
-            if mean_rate > 0.0 {
-                (((next - self.sim.phase) / mean_rate / dt).ceil() as usize).min(n)
-            } else {
-                n
-            }
-        };
-        // Pieces of constant course: cut at the profile switch and at every
-        // input sample stamped inside the block (from the first output sample
-        // at or after its stamp), so an input takes effect in the block in
-        // which it arrives. Each cut carries the time its drive is looked up at.
+        // Pieces of constant course: cut at every input sample stamped inside
+        // the block (from the first output sample at or after its stamp), so
+        // an input takes effect in the block in which it arrives. Each cut
+        // carries the time its drive is looked up at.
         let mut cuts: Vec<(usize, f64)> = vec![(0, t0), (n, t1)];
-        if split < n {
-            cuts.push((split, t0 + split as f64 * dt));
-        }
         // (A stamp within 1e-6 of a sample period after a sample time counts as on it.)
         for ts in self.inputs.changes_in(t0, t1) {
             let i = (((ts - t0) / dt - 1e-6).ceil().max(0.0) as usize).min(n);
             cuts.push((i, (t0 + i as f64 * dt).max(ts)));
         }
-        cuts.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
-        // One cut per index, with the latest lookup time.
-        cuts.dedup_by(|later, earlier| {
-            let same = later.0 == earlier.0;
-            if same {
-                earlier.1 = earlier.1.max(later.1);
-            }
-            same
-        });
+        sort_cuts(&mut cuts);
+        // A pending profile switches at the first sample at or after the next
+        // engagement: one more cut there.
+        let split = if self.pending.is_empty() {
+            n
+        } else {
+            self.first_sample_past(self.sim.phase.floor() + 1.0, &cuts, dt, ramp)
+        };
+        if split < n {
+            cuts.push((split, t0 + split as f64 * dt));
+            sort_cuts(&mut cuts);
+        }
         for w in cuts.windows(2) {
             let ((a, at_a), (b, at_b)) = (w[0], w[1]);
             if a == split && split < n {
@@ -295,18 +293,13 @@ impl Pipeline {
             );
             let mut phases = Vec::with_capacity(b - a);
             let start_phase = self.sim.phase;
+            let teeth = self.system.mesh.pair.spec.pinion.teeth;
             let mut outs = Vec::with_capacity(b - a);
             simulator.advance(&mut self.sim, &piece, dt, b - a, |y| outs.push(*y));
             self.cache = simulator.into_cache();
-            // Phases of the samples, from the same closed form the simulator uses.
-            let teeth = f64::from(self.system.mesh.pair.spec.pinion.teeth);
-            let (w0, w1) = (piece.speed_start_rpm, piece.speed_end_rpm);
-            let len = (b - a) as f64 * dt;
-            for k in 0..(b - a) {
-                let s = k as f64 * dt;
-                let rpm_integral = w0 * s + 0.5 * (w1 - w0) / len * s * s;
-                phases.push(start_phase + teeth * rpm_integral / 60.0);
-            }
+            // Phases of the samples, from the same law the simulator used.
+            let law = PhaseLaw::new(start_phase, teeth, &piece, (b - a) as f64 * dt);
+            phases.extend((0..b - a).map(|k| law.phase(k as f64 * dt)));
             for (y, phase) in outs.iter().zip(phases) {
                 let values: [f64; 8] = std::array::from_fn(|i| y[tracked()[i] as usize]);
                 for i in 0..4 {
@@ -322,6 +315,30 @@ impl Pipeline {
             self.inputs.discard_before(t0);
         }
         BlockOutcome::Block(Box::new(data))
+    }
+
+    /// The first sample of the block whose mesh phase reaches `target`
+    /// (cycles), walking the pieces `cuts` as [`Self::step_block`] will run
+    /// them; the block length if none does.
+    fn first_sample_past(
+        &self,
+        target: f64,
+        cuts: &[(usize, f64)],
+        dt: f64,
+        ramp: DriveRamp,
+    ) -> usize {
+        let teeth = self.system.mesh.pair.spec.pinion.teeth;
+        let mut phase = self.sim.phase;
+        for w in cuts.windows(2) {
+            let ((a, at_a), (b, at_b)) = (w[0], w[1]);
+            let piece = self.inputs.ramp(at_a, at_b).unwrap_or(ramp);
+            let law = PhaseLaw::new(phase, teeth, &piece, (b - a) as f64 * dt);
+            if let Some(k) = (0..b - a).find(|&k| law.phase(k as f64 * dt) >= target) {
+                return a + k;
+            }
+            phase = law.phase((b - a) as f64 * dt);
+        }
+        cuts.last().map_or(0, |c| c.0)
     }
 
     /// Order-tracked harmonic levels over the last window (None until full).
