@@ -382,14 +382,15 @@ fn sigint_and_sigterm_finish_the_recording() {
 }
 
 /// The Python `mcap` (+ `mcap-ros2-support`) and `rosbags` readers decode every
-/// message of the bag directory `bag` (one file, `bag_0.mcap`) and count `c`.
+/// message of the bag directory `bag` (one file, `<dir name>_0.mcap`) and count `c`.
 fn independent_readers_agree(bag: &Path, c: &std::collections::BTreeMap<String, u64>, label: &str) {
     let want: serde_json::Map<String, Value> = c
         .iter()
         .filter(|(_, n)| **n > 0)
         .map(|(t, n)| (t.clone(), (*n).into()))
         .collect();
-    let file = bag.join("bag_0.mcap");
+    let name = bag.file_name().unwrap().to_string_lossy();
+    let file = bag.join(format!("{name}_0.mcap"));
     let m = common::python::run_script("read_mcap.py", &[&file]);
     assert_eq!(m["counts"], Value::Object(want.clone()), "{label}: mcap");
     let r = common::python::run_script("read_rosbags.py", &[bag]);
@@ -554,13 +555,25 @@ fn play_republishes_a_bag_into_the_node_on_the_wall_clock_and_on_clock() {
         let r = BagReader::open(&rec).unwrap();
         let mut inputs = Vec::new();
         let mut blocks = Vec::new();
+        let mut clocks = Vec::new();
         for m in r.messages() {
             let m = m.unwrap();
             match m.topic.topic.as_str() {
                 "/drive/shaft_state" => inputs.push(m),
                 "/gearnoise/vibration" => blocks.push(m),
+                "/clock" => clocks.push(m),
                 _ => {}
             }
+        }
+        // Under sim time /clock is an input too: recorded at the time it set
+        // (play publishes it every 10 ms of wall time).
+        if with_clock {
+            assert!(clocks.len() >= 100, "{} /clock messages", clocks.len());
+            assert!(clocks.iter().all(|m| m.log_time >= m.publish_time));
+            assert!(clocks.windows(2).all(|w| w[0].log_time <= w[1].log_time));
+            independent_readers_agree(&rec, &counts(&rec), "sim time");
+        } else {
+            assert!(clocks.is_empty());
         }
         assert!(
             inputs.len() >= 145,

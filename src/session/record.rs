@@ -10,8 +10,8 @@ use crate::config::ParamSet;
 use crate::error::{Error, Result};
 use crate::recording::{BagSummary, BagWriter, Split, TopicId, TopicSpec, WriterOptions};
 use crate::ros::{
-    ros2msg_schema, to_cdr_payload, DiagnosticArray, HarmonicComparison, HarmonicSpl, JointState,
-    RosMessage, ShaftState, SurfaceProfile, Time, VibrationBlock,
+    ros2msg_schema, to_cdr_payload, Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl,
+    JointState, RosMessage, ShaftState, SurfaceProfile, Time, VibrationBlock,
 };
 
 /// The bag of one session: every input as received (log time = receive time)
@@ -27,6 +27,7 @@ pub struct SessionRecorder {
     diagnostics: TopicId,
     comparison: Option<TopicId>,
     measured: Option<TopicId>,
+    clock: Option<TopicId>,
 }
 
 /// The writer options the `record.*` parameters describe.
@@ -98,6 +99,7 @@ impl SessionRecorder {
             diagnostics,
             comparison: None,
             measured: None,
+            clock: None,
         })
     }
 
@@ -135,6 +137,24 @@ impl SessionRecorder {
                 let publish = stamp.map_or(receive_ns, stamp_ns);
                 self.writer.write(id, receive_ns, publish, payload)
             }
+            None => Ok(()),
+        }
+    }
+
+    /// Adds `/clock` (`topic`), the node's time source under `use_sim_time`.
+    pub fn add_clock(&mut self, topic: &str) -> Result<()> {
+        self.clock = Some(
+            self.writer
+                .add_topic(&spec::<Clock>(topic, topics::clock_qos())?)?,
+        );
+        Ok(())
+    }
+
+    /// Record a `/clock` message received when the node clock read `log_ns`
+    /// (after [`Self::add_clock`]); publish time = the time it carries.
+    pub fn clock(&mut self, m: &Clock, log_ns: u64) -> Result<()> {
+        match self.clock {
+            Some(id) => self.put(id, log_ns, m.clock, m),
             None => Ok(()),
         }
     }

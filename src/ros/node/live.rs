@@ -101,6 +101,9 @@ pub fn run(
             &names,
         )?)
     };
+    if let (Some(rec), true) = (recorder.as_mut(), sim_time) {
+        rec.add_clock(&names.clock)?;
+    }
     if let (Some(rec), Some(c)) = (recorder.as_mut(), &compare) {
         rec.add_comparison(&names.comparison)?;
         rec.add_measured(&ros.resolve_topic(&c.topic), &c.type_name)?;
@@ -214,7 +217,13 @@ pub fn run(
         if let Some(c) = &clock_sub {
             stats.undecodable += drain(c, |m: Clock| {
                 let t = m.clock.as_nanos().max(0) as u64;
-                sim_now = Some(sim_now.map_or(t, |s| s.max(t)));
+                let now = sim_now.map_or(t, |s| s.max(t));
+                sim_now = Some(now);
+                if let Some(rec) = recorder.as_mut() {
+                    if let Err(e) = rec.clock(&m, now) {
+                        result = Err(e);
+                    }
+                }
             });
         }
         stats.undecodable += drain(&shaft, |m| held.push(Input::Shaft(m)));
