@@ -13,6 +13,17 @@ pub fn run(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// [`run`], asserting that it succeeded (the failure shows its stderr).
+pub fn succeeded(args: &[&str]) -> Output {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 /// Assert the bad-input contract and return the one stderr line.
 pub fn rejected(args: &[&str], mentions: &[&str]) -> String {
     let out = run(args);

@@ -1,0 +1,284 @@
+//! Recording by the node: clean shutdown by signal, every input at 10 kHz and what a
+//! SIGKILL leaves, playback (wall clock and /clock), `demo --dds`, and replay of a live
+//! recording reproducing its outputs exactly.
+
+use std::path::Path;
+use std::time::Duration;
+
+use super::scene::*;
+use crate::common::cli::succeeded;
+use crate::common::netns::signal;
+use gearnoise::recording::BagReader;
+
+#[test]
+fn sigint_and_sigterm_finish_the_recording() {
+    for sig in ["INT", "TERM"] {
+        let scene = Scene::new("rec");
+        let dir = scene.dir();
+        let bag = dir.join("bag");
+        let bag_s = bag.display().to_string();
+        let mut node = scene.spawn("node", &["node", "--record", &bag_s]);
+        let mut publisher = scene.spawn("publisher", &["probe", "--publish", "1.5"]);
+        assert!(wait(&mut publisher, 30, dir, "publisher").success());
+        std::thread::sleep(Duration::from_millis(1200));
+        stop(&mut node, sig, dir);
+        assert!(
+            bag.join("metadata.yaml").is_file(),
+            "SIG{sig}: no metadata.yaml"
+        );
+        let c = counts(&bag);
+        assert!(c["/drive/shaft_state"] >= 140, "SIG{sig}: {c:?}");
+        assert!(c["/gearnoise/vibration"] >= 140, "SIG{sig}: {c:?}");
+        assert!(c["/gearnoise/harmonics"] >= 10, "SIG{sig}: {c:?}");
+        assert!(c["/diagnostics"] >= 1, "SIG{sig}: {c:?}");
+        let err = stderr(dir, "node");
+        assert!(err.contains("recording:"), "SIG{sig}: {err}");
+        independent_readers_agree(&bag, &c, &format!("SIG{sig}"));
+    }
+}
+
+#[test]
+fn play_republishes_a_bag_into_the_node_on_the_wall_clock_and_on_clock() {
+    for with_clock in [false, true] {
+        let scene = Scene::new("play");
+        let dir = scene.dir();
+        let t0 = 1_700_000_000_000_000_000u64;
+        let input = input_bag(dir, t0, 1.5);
+        let rec = dir.join("rec");
+        let (input_s, rec_s) = (input.display().to_string(), rec.display().to_string());
+        let mut args = vec!["node", "--record", &rec_s];
+        if with_clock {
+            args.extend(["--ros-args", "-p", "use_sim_time:=true"]);
+        }
+        let mut node = scene.spawn("node", &args);
+        let mut play_args = vec!["play", &input_s];
+        if with_clock {
+            play_args.push("--clock");
+        }
+        let mut player = scene.spawn("play", &play_args);
+        let s = wait(&mut player, 30, dir, "play");
+        assert!(s.success(), "play: {}", stderr(dir, "play"));
+        let said = std::fs::read_to_string(dir.join("play.out")).unwrap();
+        assert!(said.contains("/drive/shaft_state: 150 messages"), "{said}");
+        std::thread::sleep(Duration::from_millis(800));
+        stop(&mut node, "INT", dir);
+        let r = BagReader::open(&rec).unwrap();
+        let mut inputs = Vec::new();
+        let mut blocks = Vec::new();
+        let mut clocks = Vec::new();
+        for m in r.messages() {
+            let m = m.unwrap();
+            match m.topic.topic.as_str() {
+                "/drive/shaft_state" => inputs.push(m),
+                "/gearnoise/vibration" => blocks.push(m),
+                "/clock" => clocks.push(m),
+                _ => {}
+            }
+        }
+        // Under sim time /clock is an input too: recorded at the time it set
+        // (play publishes it every 10 ms of wall time).
+        if with_clock {
+            assert!(clocks.len() >= 100, "{} /clock messages", clocks.len());
+            assert!(clocks.iter().all(|m| m.log_time >= m.publish_time));
+            assert!(clocks.windows(2).all(|w| w[0].log_time <= w[1].log_time));
+            independent_readers_agree(&rec, &counts(&rec), "sim time");
+        } else {
+            assert!(clocks.is_empty());
+        }
+        assert!(
+            inputs.len() >= 145,
+            "clock {with_clock}: {} of 150 inputs",
+            inputs.len()
+        );
+        assert!(
+            blocks.len() >= 120,
+            "clock {with_clock}: {} blocks",
+            blocks.len()
+        );
+        // Original relative timing: receive times spaced like the recorded log times.
+        let span = (inputs.last().unwrap().log_time - inputs[0].log_time) as f64 * 1e-9;
+        assert!(
+            (span - 1.49).abs() < 0.15,
+            "clock {with_clock}: inputs spread over {span} s"
+        );
+        if with_clock {
+            // Node time is the recorded time: receive times and stamps lie in the bag's span.
+            for m in inputs.iter().chain(&blocks) {
+                assert!(
+                    m.log_time >= t0 && m.log_time <= t0 + 2_600_000_000,
+                    "log time {} outside",
+                    m.log_time
+                );
+                assert!(m.publish_time >= t0 - 1_000_000 && m.publish_time <= t0 + 2_600_000_000);
+            }
+        } else {
+            // Stamps shifted onto the wall clock: within 1 s of the receive time.
+            for m in &inputs {
+                assert!((m.publish_time as i64 - m.log_time as i64).abs() < 1_000_000_000);
+            }
+            assert!(inputs[0].log_time > t0 + 1_000_000_000_000_000);
+        }
+    }
+}
+
+#[test]
+fn every_received_input_is_recorded_at_10_khz_and_a_killed_node_leaves_its_chunks() {
+    // 10 kHz for 60 s: every input the node received is in the file, in order, once.
+    let scene = Scene::new("10khz");
+    let dir = scene.dir();
+    let bag = dir.join("fast");
+    let bag_s = bag.display().to_string();
+    let mut node = scene.spawn("node", &["node", "--record", &bag_s]);
+    let mut publisher = scene.spawn(
+        "publisher",
+        &["probe", "--publish", "60", "--rate", "10000"],
+    );
+    assert!(wait(&mut publisher, 120, dir, "publisher").success());
+    std::thread::sleep(Duration::from_millis(500));
+    stop(&mut node, "INT", dir);
+    let err = stderr(dir, "node");
+    let received: usize = err
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .windows(2)
+        .find(|w| w[1] == "inputs")
+        .and_then(|w| w[0].trim_end_matches(';').parse().ok())
+        .unwrap_or_else(|| panic!("no input count in {err}"));
+    let msgs = shaft_messages(&bag);
+    assert_eq!(msgs.len(), received, "recorded vs received");
+    let sent = lines(dir, "publisher")[0]["count"].as_u64().unwrap() as usize;
+    // The probe aims at 10 kHz; on a loaded 2-core machine (other node tests run
+    // beside this one) it manages less, which changes nothing about what is checked:
+    // every received message recorded, once, in order.
+    assert!(sent >= 180_000, "the probe published only {sent} in 60 s");
+    assert!(
+        received * 100 >= sent * 90,
+        "{received} of {sent} sent arrived"
+    );
+    // Publish times (the probe's stamps, one per message) strictly increase.
+    assert!(msgs
+        .windows(2)
+        .all(|w| w[1].publish_time > w[0].publish_time));
+    assert!(msgs.windows(2).all(|w| w[1].sequence == w[0].sequence + 1));
+
+    // SIGKILL mid-run: the chunks closed before (flushed at least every second) survive.
+    let bag = dir.join("killed");
+    let bag_s = bag.display().to_string();
+    let mut node = scene.spawn("node2", &["node", "--record", &bag_s]);
+    let mut publisher = scene.spawn("publisher2", &["probe", "--publish", "6"]);
+    std::thread::sleep(Duration::from_millis(5000));
+    signal(&node, "KILL");
+    let _ = wait(&mut node, 10, dir, "node2");
+    assert!(wait(&mut publisher, 30, dir, "publisher2").success());
+    let msgs = shaft_messages(&bag);
+    // About 4 s of 100 Hz input were received before the kill; at most ~1 s is lost.
+    assert!(msgs.len() >= 200, "{} inputs salvaged", msgs.len());
+    succeeded(&[
+        "recover",
+        &bag_s,
+        "-o",
+        dir.join("salvaged").to_str().unwrap(),
+    ]);
+    let c = counts(&dir.join("salvaged"));
+    assert_eq!(c["/drive/shaft_state"] as usize, msgs.len(), "{c:?}");
+    assert!(c["/gearnoise/vibration"] >= 200, "{c:?}");
+}
+
+#[test]
+fn demo_with_dds_publishes_what_it_records() {
+    let scene = Scene::new("demo");
+    let dir = scene.dir();
+    let bag = dir.join("bag");
+    let mut listener = scene.spawn("listener", &["probe", "--listen", "6"]);
+    let mut demo = scene.spawn(
+        "demo",
+        &[
+            "demo",
+            "--seconds",
+            "1.2",
+            "--dds",
+            "--wait",
+            "10",
+            "--out",
+            bag.to_str().unwrap(),
+        ],
+    );
+    let s = wait(&mut demo, 30, dir, "demo");
+    assert!(s.success(), "demo: {s}: {}", stderr(dir, "demo"));
+    let s = wait(&mut listener, 30, dir, "listener");
+    assert!(s.success(), "listener: {s}: {}", stderr(dir, "listener"));
+    let out = lines(dir, "listener");
+    let got: Vec<i64> = of(&out, "vibration")
+        .iter()
+        .map(|v| v["stamp_ns"].as_i64().unwrap())
+        .collect();
+    let recorded: Vec<i64> = BagReader::open(&bag)
+        .unwrap()
+        .messages()
+        .map(|m| m.unwrap())
+        .filter(|m| m.topic.topic == "/gearnoise/vibration")
+        .map(|m| m.publish_time as i64)
+        .collect();
+    assert_eq!(recorded.len(), 120);
+    assert_eq!(got, recorded, "DDS stream differs from the recording");
+    assert!(!of(&out, "harmonics").is_empty(), "no HarmonicSpl received");
+}
+
+#[test]
+fn replaying_a_node_recording_reproduces_its_outputs_exactly() {
+    let scene = Scene::new("replaylive");
+    let dir = scene.dir();
+    let bag = dir.join("live");
+    let bag_s = bag.display().to_string();
+    let mut node = scene.spawn("node", &["node", "--record", &bag_s]);
+    let mut publisher = scene.spawn(
+        "publisher",
+        &[
+            "probe",
+            "--publish",
+            "3",
+            "--speed",
+            "2000",
+            "--ramp-to",
+            "4000",
+        ],
+    );
+    assert!(wait(&mut publisher, 30, dir, "publisher").success());
+    std::thread::sleep(Duration::from_millis(300));
+    stop(&mut node, "INT", dir);
+    let replayed = dir.join("replayed");
+    succeeded(&["replay", &bag_s, "-o", replayed.to_str().unwrap()]);
+    let payloads = |path: &Path, topic: &str| -> Vec<Vec<u8>> {
+        BagReader::open(path)
+            .unwrap()
+            .messages()
+            .map(|m| m.unwrap())
+            .filter(|m| m.topic.topic == topic)
+            .map(|m| m.data)
+            .collect()
+    };
+    for topic in ["/gearnoise/vibration", "/gearnoise/harmonics"] {
+        let (live, again) = (payloads(&bag, topic), payloads(&replayed, topic));
+        assert!(
+            live.len() > 50 || topic.ends_with("harmonics"),
+            "{topic}: {}",
+            live.len()
+        );
+        assert!(!live.is_empty(), "{topic}: nothing recorded live");
+        // The live run may have stopped with inputs queued for a block it never
+        // computed; replay computes that one too, so it may have one more.
+        assert!(
+            again.len() >= live.len() && again.len() <= live.len() + 1,
+            "{topic}: {} vs {}",
+            again.len(),
+            live.len()
+        );
+        let same = live.iter().zip(&again).filter(|(a, b)| a == b).count();
+        assert_eq!(
+            same,
+            live.len(),
+            "{topic}: {same} of {} payloads identical",
+            live.len()
+        );
+    }
+}
