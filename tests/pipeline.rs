@@ -264,3 +264,32 @@ fn a_new_surface_switches_at_the_engagement_even_when_the_speed_changes_before_i
         "switched at sample {first_changed}, the engagement is at sample {expected} (speed change at {first_fast})"
     );
 }
+
+#[test]
+fn after_a_gap_no_block_runs_on_the_stale_speed() {
+    let mut p = ParamSet::nasa_glenn();
+    p.apply_set("operating.speed_rpm=3000").unwrap();
+    let mut pipe = run_steady(&p, 0.1);
+    // The input stops for 1 s (> node.input_timeout_s), then returns at 4000 rpm
+    // stamped 3 ms into a block.
+    let mut stale = 0;
+    while pipe.time() < 1.1 {
+        if let BlockOutcome::Stale { .. } = pipe.step_block() {
+            stale += 1;
+        }
+    }
+    assert!(stale >= 45, "{stale} stale blocks in the gap");
+    let t = pipe.time();
+    pipe.push_drive(sample(t + 0.003, 4000.0, 22.6)).unwrap();
+    // That block would start on the speed from before the gap: skipped.
+    match pipe.step_block() {
+        BlockOutcome::Stale { input_age_s } => assert!(input_age_s > 0.9, "{input_age_s}"),
+        BlockOutcome::Block(b) => panic!("computed on {} rpm from 1 s ago", b.speed_rpm),
+    }
+    // The next starts on the new speed.
+    pipe.push_drive(sample(pipe.time(), 4000.0, 22.6)).unwrap();
+    let BlockOutcome::Block(b) = pipe.step_block() else {
+        panic!("still stale")
+    };
+    assert_eq!(b.speed_rpm, 4000.0);
+}

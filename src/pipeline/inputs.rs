@@ -140,6 +140,12 @@ impl DriveInputs {
         self.samples.last()
     }
 
+    /// The sample in force at time t: the last one stamped at or before it.
+    pub fn in_force(&self, t: f64) -> Option<&DriveSample> {
+        let j = self.samples.partition_point(|x| x.time <= t);
+        j.checked_sub(1).map(|j| &self.samples[j])
+    }
+
     /// Speed and torque at time t (None before the first sample).
     pub fn at(&self, t: f64) -> Option<(f64, f64)> {
         let s = &self.samples;

@@ -99,7 +99,7 @@ pub enum BlockOutcome {
     Block(Box<VibrationData>),
     /// No (fresh) input: the model time advanced, nothing was computed.
     Stale {
-        /// Age of the newest input at the block start, s (∞ without any input).
+        /// Age of the input in force at the block start, s (∞ without any input).
         input_age_s: f64,
     },
 }
@@ -232,10 +232,12 @@ impl Pipeline {
         let dt = 1.0 / self.settings.sample_rate_hz;
         self.blocks += 1;
         let t1 = self.origin + self.blocks as f64 * n as f64 * dt;
+        // The block is stale when the input in force at its start is: after
+        // a gap, an input arriving inside a block takes over from the next.
         let age = self
             .inputs
-            .latest()
-            .map_or(f64::INFINITY, |s| (t0 - s.time).max(0.0));
+            .in_force(t0)
+            .map_or(f64::INFINITY, |s| t0 - s.time);
         let ramp = match self.inputs.ramp(t0, t1) {
             Some(r) if age <= self.settings.input_timeout_s => r,
             _ => {
