@@ -20,10 +20,9 @@ use super::topics::{publisher, wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
 use crate::recording::BagReader;
-use crate::ros::{
-    from_cdr_payload, Clock, JointState, RosMessage, ShaftState, SurfaceProfile, Time,
-};
+use crate::ros::{from_cdr_payload, Clock, JointState, ShaftState, SurfaceProfile, Time};
 use crate::session::topics as qos;
+use crate::session::InputKind;
 
 /// Options of [`play`].
 #[derive(Debug, Clone, PartialEq)]
@@ -75,17 +74,18 @@ pub fn play(
         .map_err(|e| Error::dds("creating the node", e))?;
     let mut pubs: BTreeMap<String, Pub> = BTreeMap::new();
     for t in reader.topics() {
-        let p = match t.type_name.as_str() {
-            n if n == ShaftState::TYPE.ros2_name() => {
+        // The input types as replay finds them (`pkg/msg/Type` or `pkg/Type`).
+        let p = match InputKind::of_type(&t.type_name) {
+            Some(InputKind::Shaft) => {
                 Pub::Shaft(publisher(&mut node, &t.topic, qos::shaft_state_qos())?)
             }
-            n if n == JointState::TYPE.ros2_name() => {
+            Some(InputKind::Joint) => {
                 Pub::Joint(publisher(&mut node, &t.topic, qos::joint_states_qos())?)
             }
-            n if n == SurfaceProfile::TYPE.ros2_name() => {
+            Some(InputKind::Profile) => {
                 Pub::Profile(publisher(&mut node, &t.topic, qos::surface_profile_qos())?)
             }
-            _ => continue,
+            None => continue,
         };
         pubs.insert(t.topic.clone(), p);
     }
