@@ -333,10 +333,17 @@ fn one_stage_grid_per_torque_serves_every_speed() {
     // which are proportional to it: a grid evaluated at 1 rad/s, rescaled,
     // gives the table of a grid evaluated at the table's own speed.
     let tip_relief = ["gear.tip_relief.amount_um=10"];
+    let lti = [
+        "analysis.model=1dof-lti",
+        "undulation.pinion.kind=sinusoidal",
+    ];
+    let ste = ["excitation=ste", "undulation.pinion.kind=periodic"];
     for (name, sets) in [
         ("reference", &[][..]),
         ("random", RANDOM),
         ("tip relief", &tip_relief[..]),
+        ("1dof lti", &lti[..]),
+        ("ste", &ste[..]),
     ] {
         let system = GearSystem::from_params(&params(sets)).unwrap();
         for rpm in [1000.0, 4875.0] {
