@@ -14,12 +14,13 @@
 //! every excitation rate ė is proportional to Ω_p, so one [`StageGrid`] per
 //! torque serves every speed: φ(Ω_p) = φ_e + (Ω_p / Ω_eval) φ_ė.
 
+use std::sync::Arc;
+
 use super::coefficients::MeshCoefficients;
 use super::equations::{motion, State, DOF, XI, X_G, X_P, Y_G, Y_P};
 use super::grid::{cycle_events, period_steps, Step};
 use super::propagator::{HERMITE_ROWS, N};
 use super::tooth_basis::ToothBasis;
-use std::sync::Arc;
 
 /// The homogeneous part of z̈ at one stage point: z̈_r = α_r δ + β_r δ̇ + (bearings).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
