@@ -293,3 +293,36 @@ fn after_a_gap_no_block_runs_on_the_stale_speed() {
     };
     assert_eq!(b.speed_rpm, 4000.0);
 }
+
+#[test]
+fn one_propagator_per_operating_point_and_one_stage_grid_per_torque() {
+    let builds = |sets: &[&str], drive: &[(f64, f64)]| {
+        let mut p = ParamSet::nasa_glenn();
+        for s in sets {
+            p.apply_set(s).unwrap();
+        }
+        let mut pipe = Pipeline::new(&p, PipelineSettings::default()).unwrap();
+        for &(rpm, torque) in drive {
+            // Two blocks at each operating point.
+            for _ in 0..2 {
+                let t = pipe.time();
+                pipe.push_drive(sample(t, rpm, torque)).unwrap();
+                assert!(matches!(pipe.step_block(), BlockOutcome::Block(_)));
+            }
+        }
+        let b = pipe.propagator_builds();
+        (b.tables, b.stage_grids)
+    };
+    let run_up = [
+        (2000.0, 22.6),
+        (2500.0, 22.6),
+        (3000.0, 22.6),
+        (3000.0, 45.2),
+    ];
+    // Coulomb friction: the stage points serve every speed at a torque.
+    assert_eq!(builds(&[], &run_up), (4, 2));
+    // EHL friction depends on the speed: a grid per table.
+    assert_eq!(builds(&["friction.model=xu_ehl"], &run_up), (4, 4));
+    // Held: built once.
+    assert_eq!(builds(&[], &[(4875.0, 22.6); 5]), (1, 1));
+}

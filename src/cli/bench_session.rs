@@ -58,13 +58,15 @@ pub fn bench_replay(bag: &Path, params: &ParamSet) -> crate::Result<()> {
     let report = replay_bag(bag, None, params, |_| {}, |_, _| {})?;
     let (wall, cpu) = clock.elapsed();
     println!(
-        "replay of {}: {:.2} recorded s in {wall:.3} s wall = {:.1}x real time{} ({} blocks, {} harmonic reports)",
+        "replay of {}: {:.2} recorded s in {wall:.3} s wall = {:.1}x real time{} ({} blocks, {} harmonic reports; {} propagators and {} stage grids built)",
         bag.display(),
         report.seconds,
         report.seconds / wall,
         cpu.map(|c| format!(", {:.1}x on CPU time", report.seconds / c)).unwrap_or_default(),
         report.blocks,
-        report.harmonics
+        report.harmonics,
+        report.builds.tables,
+        report.builds.stage_grids
     );
     Ok(())
 }

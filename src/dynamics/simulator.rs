@@ -13,7 +13,7 @@
 //!   RK4 whose steps land on every event phase, on a uniform phase grid of
 //!   `steps_per_cycle` and on every output sample time ([`Simulator::advance_rk4`]).
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 use super::coefficients::{dynamic_coefficients, mesh_coefficients};
 use super::equations::{motion, outputs, Outputs, State};
@@ -134,6 +134,29 @@ pub(super) const MAX_STEP_SECONDS: f64 = 5e-6;
 pub struct PropagatorCache {
     table: Option<CycleTable>,
     stages: Option<StageGrid>,
+    built: BuildCounts,
+}
+
+/// How many propagators and stage grids the simulators sharing a
+/// [`PropagatorCache`] built (what a run-up costs: one table per new speed).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BuildCounts {
+    pub tables: u64,
+    pub stage_grids: u64,
+}
+
+impl PropagatorCache {
+    /// Drop the propagator and its stage points (the system changed); the
+    /// counts stay.
+    pub fn forget(&mut self) {
+        self.table = None;
+        self.stages = None;
+    }
+
+    /// The builds so far.
+    pub fn builds(&self) -> BuildCounts {
+        self.built
+    }
 }
 
 /// Advances a [`SimState`] with a fixed system.
@@ -148,6 +171,7 @@ pub struct Simulator<'a> {
     /// them never changes results).
     pub(super) table: RefCell<Option<CycleTable>>,
     pub(super) stages: RefCell<Option<StageGrid>>,
+    pub(super) built: Cell<BuildCounts>,
 }
 
 impl<'a> Simulator<'a> {
@@ -159,6 +183,7 @@ impl<'a> Simulator<'a> {
             steps_per_cycle,
             table: RefCell::new(None),
             stages: RefCell::new(None),
+            built: Cell::new(BuildCounts::default()),
         }
     }
 
@@ -173,6 +198,7 @@ impl<'a> Simulator<'a> {
         let sim = Self::new(system, steps_per_cycle);
         sim.table.replace(cache.table);
         sim.stages.replace(cache.stages);
+        sim.built.set(cache.built);
         sim
     }
 
@@ -181,6 +207,7 @@ impl<'a> Simulator<'a> {
         PropagatorCache {
             table: self.table.into_inner(),
             stages: self.stages.into_inner(),
+            built: self.built.get(),
         }
     }
 

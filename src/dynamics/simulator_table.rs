@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 use super::propagator::{CycleTable, ToothBasis, N};
 use super::rk4::{rk4_step, StagePoint};
-use super::simulator::{DriveRamp, PhaseLaw, SimState, Simulator, MAX_STEP_SECONDS};
+use super::simulator::{BuildCounts, DriveRamp, PhaseLaw, SimState, Simulator, MAX_STEP_SECONDS};
 use super::stage_grid::StageGrid;
 use crate::gear::rpm_to_rad_per_s;
 
@@ -215,6 +215,12 @@ impl Simulator<'_> {
         (steps <= MAX_TABLE_STEPS).then_some(steps)
     }
 
+    fn count(&self, f: impl FnOnce(&mut BuildCounts)) {
+        let mut b = self.built.get();
+        f(&mut b);
+        self.built.set(b);
+    }
+
     /// [`Simulator::advance`] for a block at constant speed and torque through
     /// the exact one-cycle propagator (the caller checked that it applies).
     pub(super) fn advance_table(
@@ -257,9 +263,11 @@ impl Simulator<'_> {
                     _ => {
                         let basis = Arc::new(ToothBasis::new(self.system));
                         let omega_eval = StageGrid::evaluation_speed(&basis, omega);
+                        self.count(|b| b.stage_grids += 1);
                         StageGrid::build(basis, torque, omega_eval, steps)
                     }
                 };
+                self.count(|b| b.tables += 1);
                 let table = CycleTable::from_grid_reusing(&grid, omega, true, recycled);
                 self.stages.replace(Some(grid));
                 table

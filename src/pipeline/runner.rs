@@ -9,7 +9,9 @@ use super::order_tracking::{OrderTracker, PhaseSample};
 use crate::acoustics::{spl_at, SplLevels, TransferFunction};
 use crate::config::ParamSet;
 use crate::dynamics::equations::{Channel, ALL_CHANNELS};
-use crate::dynamics::simulator::{DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator};
+use crate::dynamics::simulator::{
+    BuildCounts, DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator,
+};
 use crate::dynamics::GearSystem;
 use crate::error::Result;
 use crate::excitation::{GearSide, ToothSurface};
@@ -170,6 +172,11 @@ impl Pipeline {
         &self.system
     }
 
+    /// Propagators and stage grids built so far (see [`BuildCounts`]).
+    pub fn propagator_builds(&self) -> BuildCounts {
+        self.cache.builds()
+    }
+
     /// Model time of the next block start, s.
     pub fn time(&self) -> f64 {
         self.sim.time
@@ -216,7 +223,7 @@ impl Pipeline {
 
     fn install_pending(&mut self) {
         // The propagator is one of the old surfaces.
-        self.cache = PropagatorCache::default();
+        self.cache.forget();
         for s in self.pending.drain(..) {
             match s.side() {
                 GearSide::Pinion => self.system.mesh.pinion_surface = s,

@@ -312,6 +312,11 @@ impl Session {
     }
 
     /// Counters and state.
+    /// Propagators and stage grids the model built so far.
+    pub fn propagator_builds(&self) -> crate::dynamics::simulator::BuildCounts {
+        self.pipeline.propagator_builds()
+    }
+
     pub fn health(&self) -> Health {
         let mut h = self.health.clone();
         h.model_time_ns = self

@@ -29,6 +29,8 @@ pub struct ReplayReport {
     pub rejected: BTreeMap<String, u64>,
     /// Log-time span of the inputs, s.
     pub seconds: f64,
+    /// Propagators and stage grids the model built.
+    pub builds: crate::dynamics::simulator::BuildCounts,
     /// The bag written, if any.
     pub bag: Option<BagSummary>,
 }
@@ -170,6 +172,7 @@ pub fn replay_bag(
         harmonics,
         rejected: session.health().rejected,
         seconds: span.map_or(0.0, |(a, b)| (b - a) as f64 * 1e-9),
+        builds: session.propagator_builds(),
         bag: recorder.map(SessionRecorder::finish).transpose()?,
     })
 }
