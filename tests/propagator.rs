@@ -374,3 +374,38 @@ fn one_stage_grid_per_torque_serves_every_speed() {
     );
     assert_ne!(node_maps(&ehl, omega, 1.0), node_maps(&ehl, omega, omega));
 }
+
+#[test]
+fn without_reports_only_eps_and_net_dh_are_left_out() {
+    use gearnoise::dynamics::Channel;
+    let system = GearSystem::from_params(&params(RANDOM)).unwrap();
+    let dt = 1.0 / 51_200.0;
+    // A held block (propagator) and a ramp (RK4).
+    for drive in [
+        DriveRamp::constant(4875.0, 22.6),
+        DriveRamp {
+            speed_end_rpm: 5000.0,
+            ..DriveRamp::constant(4875.0, 22.6)
+        },
+    ] {
+        let run = |sim: Simulator| {
+            let (mut state, mut out) = (SimState::default(), Vec::new());
+            sim.advance(&mut state, &drive, dt, 512, |y| out.push(*y));
+            (state, out)
+        };
+        let (a, full) = run(Simulator::new(&system, 256));
+        let (b, lean) = run(Simulator::new(&system, 256).without_reports());
+        assert_eq!(a, b);
+        for (y, z) in full.iter().zip(&lean) {
+            for ch in ALL_CHANNELS {
+                let i = ch as usize;
+                if matches!(ch, Channel::Dh | Channel::Ste) {
+                    assert_eq!(z[i], 0.0);
+                } else {
+                    assert_eq!(y[i].to_bits(), z[i].to_bits(), "{ch:?}");
+                }
+            }
+        }
+        assert!(full.iter().any(|y| y[Channel::Ste as usize] != 0.0));
+    }
+}

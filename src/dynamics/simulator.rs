@@ -172,6 +172,8 @@ pub struct Simulator<'a> {
     pub(super) table: RefCell<Option<CycleTable>>,
     pub(super) stages: RefCell<Option<StageGrid>>,
     pub(super) built: Cell<BuildCounts>,
+    /// Whether the outputs carry ε and net Δh (channels Ste, Dh).
+    pub(super) reports: bool,
 }
 
 impl<'a> Simulator<'a> {
@@ -184,6 +186,7 @@ impl<'a> Simulator<'a> {
             table: RefCell::new(None),
             stages: RefCell::new(None),
             built: Cell::new(BuildCounts::default()),
+            reports: true,
         }
     }
 
@@ -200,6 +203,14 @@ impl<'a> Simulator<'a> {
         sim.stages.replace(cache.stages);
         sim.built.set(cache.built);
         sim
+    }
+
+    /// Leave the reported quantities ε and net Δh (channels `Ste`, `Dh`) at 0
+    /// in the outputs, for callers that do not use them (ε is a small
+    /// load-sharing solve per sample); every other channel keeps its bits.
+    pub fn without_reports(mut self) -> Self {
+        self.reports = false;
+        self
     }
 
     /// The propagator this simulator holds, for [`Self::with_cache`].
@@ -241,7 +252,7 @@ impl<'a> Simulator<'a> {
         let torque_nm = law.torque(s);
         let eps = 1e-9 * (hi - lo);
         let phase = law.phase(s).clamp(lo + eps, hi - eps);
-        let f = if report {
+        let f = if report && self.reports {
             mesh_coefficients
         } else {
             dynamic_coefficients

@@ -129,14 +129,20 @@ impl<'s, 'a> Walker<'s, 'a> {
         cols[0]
     }
 
-    /// The stage point at `phase` in step s of cycle k, with ε and net Δh.
+    /// The stage point at `phase` in step s of cycle k, with ε and net Δh
+    /// unless the simulator goes without reports.
     #[inline]
     fn output_point(&self, phase: f64, k: f64, s: usize) -> StagePoint {
         let st = &self.table.steps[s];
         let (lo, hi) = (k + st.seg_start, k + st.seg_end);
         let eps = 1e-9 * (hi - lo);
+        let f = if self.sim.reports {
+            mesh_coefficients
+        } else {
+            dynamic_coefficients
+        };
         StagePoint {
-            coeffs: mesh_coefficients(
+            coeffs: f(
                 self.sim.system,
                 phase.clamp(lo + eps, hi - eps),
                 self.omega_p,

@@ -295,11 +295,13 @@ impl Pipeline {
                 data.speed_rpm = piece.speed_start_rpm;
                 data.torque_nm = piece.torque_start_nm;
             }
+            // (VibrationBlock carries no ε or net Δh.)
             let simulator = Simulator::with_cache(
                 &self.system,
                 self.settings.steps_per_cycle,
                 std::mem::take(&mut self.cache),
-            );
+            )
+            .without_reports();
             let mut phases = Vec::with_capacity(b - a);
             let start_phase = self.sim.phase;
             let teeth = self.system.mesh.pair.spec.pinion.teeth;
