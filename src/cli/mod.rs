@@ -96,8 +96,32 @@ impl ConfigArgs {
     }
 }
 
+/// Exit status of a process whose output pipe was closed (as if by SIGPIPE).
+const EXIT_BROKEN_PIPE: i32 = 128 + 13;
+
+/// `gearnoise … | head` closes stdout early. Rust ignores SIGPIPE, so the next
+/// print panics ("failed printing to stdout: Broken pipe"); exit quietly with
+/// the shell's SIGPIPE status instead, as Unix tools do. Every other panic
+/// keeps the default report.
+fn exit_quietly_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(EXIT_BROKEN_PIPE);
+        }
+        default(info);
+    }));
+}
+
 /// Run the CLI; errors print one line and give exit code 2 for bad input.
 pub fn main() -> ExitCode {
+    exit_quietly_on_broken_pipe();
     let args: Vec<String> = std::env::args().collect();
     let (ros, rest) = match crate::ros::node::RosArgs::split(&args) {
         Ok(split) => split,
