@@ -49,7 +49,7 @@ fn bench(c: &mut Criterion) {
         });
         let basis = std::sync::Arc::new(ToothBasis::new(&system));
         let omega = rpm_to_rad_per_s(4875.0);
-        let omega_eval = StageGrid::evaluation_speed(&basis, omega);
+        let omega_eval = StageGrid::evaluation_speed(&system, omega);
         let grid = StageGrid::build(basis, 22.6, omega_eval, 256);
         group.bench_function(format!("table_from_grid_4875rpm/{name}"), |b| {
             b.iter(|| black_box(CycleTable::from_grid(&grid, omega, true)))

@@ -368,10 +368,7 @@ fn one_stage_grid_per_torque_serves_every_speed() {
     // the table's speed, and the maps then differ.
     let ehl = GearSystem::from_params(&params(&["friction.model=xu_ehl"])).unwrap();
     let omega = rpm_to_rad_per_s(4875.0);
-    assert_eq!(
-        StageGrid::evaluation_speed(&ToothBasis::new(&ehl), omega),
-        omega
-    );
+    assert_eq!(StageGrid::evaluation_speed(&ehl, omega), omega);
     assert_ne!(node_maps(&ehl, omega, 1.0), node_maps(&ehl, omega, omega));
 }
 

@@ -85,7 +85,7 @@ impl CycleTable {
             return None;
         }
         let basis = Arc::new(ToothBasis::new(system));
-        let omega_eval = StageGrid::evaluation_speed(&basis, omega_p);
+        let omega_eval = StageGrid::evaluation_speed(system, omega_p);
         let grid = StageGrid::build(basis, torque_nm, omega_eval, steps_per_cycle);
         Some(Self::from_grid(&grid, omega_p, dense))
     }

@@ -10,12 +10,12 @@
 //! one short step to the next node and, mid-cycle, a 10×10 solve for the
 //! "virtual" start state of its cycle.
 
+use std::sync::Arc;
+
 use nalgebra::{SMatrix, SVector};
 
 use super::coefficients::{dynamic_coefficients, mesh_coefficients};
 use super::equations::{motion, outputs, Outputs, State, DOF};
-use std::sync::Arc;
-
 use super::propagator::{CycleTable, ToothBasis, N};
 use super::rk4::{rk4_step, StagePoint};
 use super::simulator::{BuildCounts, DriveRamp, PhaseLaw, SimState, Simulator, MAX_STEP_SECONDS};
@@ -255,20 +255,12 @@ impl Simulator<'_> {
                 let steps = self
                     .table_steps(omega)
                     .expect("the caller checked the grid size");
+                let omega_eval = StageGrid::evaluation_speed(self.system, omega);
                 let cached = self.stages.take();
                 let grid = match cached {
-                    Some(g)
-                        if g.matches(
-                            torque,
-                            StageGrid::evaluation_speed(&g.basis, omega),
-                            steps,
-                        ) =>
-                    {
-                        g
-                    }
+                    Some(g) if g.matches(torque, omega_eval, steps) => g,
                     _ => {
                         let basis = Arc::new(ToothBasis::new(self.system));
-                        let omega_eval = StageGrid::evaluation_speed(&basis, omega);
                         self.count(|b| b.stage_grids += 1);
                         StageGrid::build(basis, torque, omega_eval, steps)
                     }

@@ -20,6 +20,7 @@ use super::coefficients::MeshCoefficients;
 use super::equations::{motion, State, DOF, XI, X_G, X_P, Y_G, Y_P};
 use super::grid::{cycle_events, period_steps, Step};
 use super::propagator::{HERMITE_ROWS, N};
+use super::system::GearSystem;
 use super::tooth_basis::ToothBasis;
 
 /// The homogeneous part of z̈ at one stage point: z̈_r = α_r δ + β_r δ̇ + (bearings).
@@ -85,10 +86,11 @@ fn forcing_parts(basis: &ToothBasis, coeffs: &MeshCoefficients, torque_nm: f64) 
 }
 
 impl StageGrid {
-    /// The speed to evaluate the stage points of a table at Ω_p (rad/s) at:
-    /// 1 rad/s when a grid evaluated at one speed serves every speed, else Ω_p.
-    pub fn evaluation_speed(basis: &ToothBasis, omega_p: f64) -> f64 {
-        if basis.base.mesh.friction.depends_on_speed() {
+    /// The speed to evaluate the stage points of a table of `system` at Ω_p
+    /// (rad/s) at: 1 rad/s when a grid evaluated at one speed serves every
+    /// speed, else Ω_p.
+    pub fn evaluation_speed(system: &GearSystem, omega_p: f64) -> f64 {
+        if system.mesh.friction.depends_on_speed() {
             omega_p
         } else {
             1.0

@@ -140,21 +140,21 @@ impl DriveInputs {
         self.samples.last()
     }
 
-    /// The sample in force at time t: the last one stamped at or before it.
+    /// Index of the sample in force at time t: the last one stamped at or before it.
+    fn index_in_force(&self, t: f64) -> Option<usize> {
+        self.samples.partition_point(|x| x.time <= t).checked_sub(1)
+    }
+
+    /// The sample in force at time t.
     pub fn in_force(&self, t: f64) -> Option<&DriveSample> {
-        let j = self.samples.partition_point(|x| x.time <= t);
-        j.checked_sub(1).map(|j| &self.samples[j])
+        self.index_in_force(t).map(|j| &self.samples[j])
     }
 
     /// Speed and torque at time t (None before the first sample).
     pub fn at(&self, t: f64) -> Option<(f64, f64)> {
-        let s = &self.samples;
-        let j = s.partition_point(|x| x.time <= t);
-        if j == 0 {
-            return None;
-        }
-        let a = &s[j - 1];
-        match (self.interpolation, s.get(j)) {
+        let j = self.index_in_force(t)?;
+        let a = &self.samples[j];
+        match (self.interpolation, self.samples.get(j + 1)) {
             (Interpolation::Linear, Some(b)) if b.time > a.time => {
                 let w = (t - a.time) / (b.time - a.time);
                 Some((

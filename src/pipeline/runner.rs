@@ -302,7 +302,6 @@ impl Pipeline {
                 std::mem::take(&mut self.cache),
             )
             .without_reports();
-            let mut phases = Vec::with_capacity(b - a);
             let start_phase = self.sim.phase;
             let teeth = self.system.mesh.pair.spec.pinion.teeth;
             let mut outs = Vec::with_capacity(b - a);
@@ -310,8 +309,8 @@ impl Pipeline {
             self.cache = simulator.into_cache();
             // Phases of the samples, from the same law the simulator used.
             let law = PhaseLaw::new(start_phase, teeth, &piece, (b - a) as f64 * dt);
-            phases.extend((0..b - a).map(|k| law.phase(k as f64 * dt)));
-            for (y, phase) in outs.iter().zip(phases) {
+            for (k, y) in outs.iter().enumerate() {
+                let phase = law.phase(k as f64 * dt);
                 let values: [f64; 8] = std::array::from_fn(|i| y[tracked()[i] as usize]);
                 for i in 0..4 {
                     data.accel[i].push(values[i]);

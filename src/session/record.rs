@@ -44,16 +44,20 @@ pub fn writer_options(params: &ParamSet) -> WriterOptions {
     }
 }
 
-fn spec<T: RosMessage>(topic: &str, qos: TopicQos) -> Result<TopicSpec> {
-    let type_name = T::TYPE.ros2_name();
-    let schema_text = ros2msg_schema(&type_name)
+/// The bag topic `topic` of type `type_name` (`pkg/msg/Type`) with its schema.
+fn spec_of(type_name: &str, topic: &str, qos: TopicQos) -> Result<TopicSpec> {
+    let schema_text = ros2msg_schema(type_name)
         .map_err(|e| Error::recording(topic, None, format!("schema of {type_name}: {e}")))?;
     Ok(TopicSpec {
         topic: topic.to_string(),
-        type_name,
+        type_name: type_name.to_string(),
         schema_text,
         qos_profiles: qos.rosbag2_yaml(),
     })
+}
+
+fn spec<T: RosMessage>(topic: &str, qos: TopicQos) -> Result<TopicSpec> {
+    spec_of(&T::TYPE.ros2_name(), topic, qos)
 }
 
 fn stamp_ns(t: Time) -> u64 {
@@ -116,14 +120,9 @@ impl SessionRecorder {
     /// Adds the live comparison's measured stream: `topic` of `type_name`
     /// (`pkg/msg/Type`), with the QoS of the node's reader.
     pub fn add_measured(&mut self, topic: &str, type_name: &str) -> Result<()> {
-        let schema_text = ros2msg_schema(type_name)
-            .map_err(|e| Error::recording(topic, None, format!("schema of {type_name}: {e}")))?;
-        let id = self.writer.add_topic(&TopicSpec {
-            topic: topic.to_string(),
-            type_name: type_name.to_string(),
-            schema_text,
-            qos_profiles: topics::measured_qos().rosbag2_yaml(),
-        })?;
+        let id = self
+            .writer
+            .add_topic(&spec_of(type_name, topic, topics::measured_qos())?)?;
         self.measured = Some(id);
         Ok(())
     }

@@ -101,7 +101,7 @@ pub fn run(
             &names,
         )?)
     };
-    if let (Some(rec), true) = (recorder.as_mut(), sim_time) {
+    if let Some(rec) = recorder.as_mut().filter(|_| sim_time) {
         rec.add_clock(&names.clock)?;
     }
     if let (Some(rec), Some(c)) = (recorder.as_mut(), &compare) {
