@@ -179,8 +179,7 @@ pub fn coefficients_from_instant(
     let pair = &mesh.pair;
     let total_k = inst.total_stiffness();
     let load = torque_nm / pair.base_radius_p;
-    // dΦ/dt = z_p Ω_p / 2π.
-    let phase_rate = f64::from(pair.spec.pinion.teeth) * omega_p / (2.0 * std::f64::consts::PI);
+    let phase_rate = pair.mesh_rate(omega_p);
     let (ste_e, ste_rate) = match system.excitation {
         Excitation::Undulation => (0.0, 0.0),
         Excitation::Ste => {

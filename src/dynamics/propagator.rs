@@ -105,9 +105,7 @@ impl CycleTable {
         dense: bool,
         recycled: Option<CycleTable>,
     ) -> Self {
-        let pair = &grid.basis.base.mesh.pair;
-        let mesh_frequency =
-            f64::from(pair.spec.pinion.teeth) * omega_p / (2.0 * std::f64::consts::PI);
+        let mesh_frequency = grid.basis.base.mesh.pair.mesh_rate(omega_p);
         let steps = grid.steps.clone();
         let cols = N + grid.forced;
         let count = steps.len();

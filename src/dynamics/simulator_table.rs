@@ -208,8 +208,7 @@ impl Simulator<'_> {
     /// is longer than [`MAX_STEP_SECONDS`] at low speed; `None` beyond
     /// [`MAX_TABLE_STEPS`].
     pub(super) fn table_steps(&self, omega_p: f64) -> Option<usize> {
-        let f_m = f64::from(self.system.mesh.pair.spec.pinion.teeth) * omega_p
-            / (2.0 * std::f64::consts::PI);
+        let f_m = self.system.mesh.pair.mesh_rate(omega_p);
         let cap = (1.0 / (f_m * MAX_STEP_SECONDS)).ceil();
         if !cap.is_finite() || cap > MAX_TABLE_STEPS as f64 {
             return None;

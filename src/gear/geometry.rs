@@ -286,6 +286,11 @@ impl GearPair {
         omega_p * f64::from(self.spec.pinion.teeth) / f64::from(self.spec.gear.teeth)
     }
 
+    /// Mesh frequency dΦ/dt = z_p Ω_p / 2π (Hz) at pinion speed Ω_p (rad/s).
+    pub fn mesh_rate(&self, omega_p: f64) -> f64 {
+        f64::from(self.spec.pinion.teeth) * omega_p / (2.0 * std::f64::consts::PI)
+    }
+
     /// Mesh frequency f_m = z_p · rpm / 60, Hz.
     pub fn mesh_frequency_hz(&self, speed_rpm: f64) -> f64 {
         f64::from(self.spec.pinion.teeth) * speed_rpm / 60.0
