@@ -14,12 +14,20 @@ pub struct PhaseSample<const N: usize> {
     pub values: [f64; N],
 }
 
+/// e^{−2πiΦ} of mesh phase Φ (cycles), the first-harmonic twiddle of the
+/// Fourier integrals.
+fn twiddle(phase: f64) -> Complex<f64> {
+    Complex::from_polar(1.0, -2.0 * std::f64::consts::PI * phase.fract())
+}
+
 /// A sliding window of the last `revolutions` pinion revolutions of N channels.
 #[derive(Debug, Clone)]
 pub struct OrderTracker<const N: usize> {
     /// Mesh cycles per window: revolutions × z_p.
     cycles: usize,
-    samples: VecDeque<PhaseSample<N>>,
+    /// The samples with their twiddles, computed once when pushed (a window
+    /// is summed at every report, ~10 times per sample).
+    samples: VecDeque<(PhaseSample<N>, Complex<f64>)>,
 }
 
 impl<const N: usize> OrderTracker<N> {
@@ -33,10 +41,10 @@ impl<const N: usize> OrderTracker<N> {
 
     /// Add a sample; phases must not decrease.
     pub fn push(&mut self, sample: PhaseSample<N>) {
-        self.samples.push_back(sample);
+        self.samples.push_back((sample, twiddle(sample.phase)));
         // Keep one sample before the window start for interpolation.
         let newest = sample.phase;
-        while self.samples.len() > 2 && self.samples[1].phase < newest - self.cycles as f64 {
+        while self.samples.len() > 2 && self.samples[1].0.phase < newest - self.cycles as f64 {
             self.samples.pop_front();
         }
     }
@@ -49,7 +57,7 @@ impl<const N: usize> OrderTracker<N> {
     /// True when the window holds whole revolutions.
     pub fn is_full(&self) -> bool {
         match (self.samples.front(), self.samples.back()) {
-            (Some(a), Some(b)) => b.phase - a.phase >= self.cycles as f64,
+            (Some(a), Some(b)) => b.0.phase - a.0.phase >= self.cycles as f64,
             _ => false,
         }
     }
@@ -65,24 +73,25 @@ impl<const N: usize> OrderTracker<N> {
         if !self.is_full() {
             return None;
         }
-        let end = self.samples.back()?.phase;
+        let end = self.samples.back()?.0.phase;
         let start = end - self.cycles as f64;
         // The window's points: its start, interpolated between the samples
         // around it, then every sample from the first after it.
-        let k = self.samples.partition_point(|s| s.phase < start);
-        let opening = (k > 0 && self.samples[k].phase > start).then(|| {
-            let (a, b) = (&self.samples[k - 1], &self.samples[k]);
+        let k = self.samples.partition_point(|s| s.0.phase < start);
+        let opening = (k > 0 && self.samples[k].0.phase > start).then(|| {
+            let (a, b) = (&self.samples[k - 1].0, &self.samples[k].0);
             let w = (start - a.phase) / (b.phase - a.phase);
             let values: [f64; N] =
                 std::array::from_fn(|c| a.values[c] + w * (b.values[c] - a.values[c]));
-            (start, values)
+            (start, values, twiddle(start))
         });
-        let points = opening
-            .into_iter()
-            .chain(self.samples.range(k..).map(|s| (s.phase, s.values)));
+        let points = opening.into_iter().chain(
+            self.samples
+                .range(k..)
+                .map(|(s, tw)| (s.phase, s.values, *tw)),
+        );
         let mut acc = vec![[Complex::new(0.0, 0.0); N]; count];
-        let mut add = |phase: f64, values: &[f64; N], weight: f64| {
-            let base = Complex::from_polar(1.0, -2.0 * std::f64::consts::PI * phase.fract());
+        let mut add = |base: Complex<f64>, values: &[f64; N], weight: f64| {
             let mut tw = base;
             for row in acc.iter_mut() {
                 for (a, v) in row.iter_mut().zip(values) {
@@ -91,16 +100,17 @@ impl<const N: usize> OrderTracker<N> {
                 tw *= base;
             }
         };
-        let (mut before, mut current): (Option<f64>, Option<(f64, [f64; N])>) = (None, None);
-        for (phase, values) in points {
-            if let Some((p, v)) = current {
-                add(p, &v, 0.5 * (phase - before.unwrap_or(p)));
+        type Point<const N: usize> = (f64, [f64; N], Complex<f64>);
+        let (mut before, mut current): (Option<f64>, Option<Point<N>>) = (None, None);
+        for point in points {
+            if let Some((p, v, tw)) = current {
+                add(tw, &v, 0.5 * (point.0 - before.unwrap_or(p)));
                 before = Some(p);
             }
-            current = Some((phase, values));
+            current = Some(point);
         }
-        if let Some((p, v)) = current {
-            add(p, &v, 0.5 * (p - before.unwrap_or(p)));
+        if let Some((p, v, tw)) = current {
+            add(tw, &v, 0.5 * (p - before.unwrap_or(p)));
         }
         let scale = 2.0 / self.cycles as f64;
         for row in acc.iter_mut() {

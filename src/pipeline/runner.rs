@@ -259,8 +259,8 @@ impl Pipeline {
             mesh_phase: self.sim.phase,
             speed_rpm: ramp.speed_start_rpm,
             torque_nm: ramp.torque_start_nm,
-            accel: Default::default(),
-            bearing_force: Default::default(),
+            accel: std::array::from_fn(|_| Vec::with_capacity(n)),
+            bearing_force: std::array::from_fn(|_| Vec::with_capacity(n)),
             dte_um: Vec::with_capacity(n),
         };
         // Pieces of constant course: cut at every input sample stamped inside
