@@ -326,3 +326,39 @@ fn one_propagator_per_operating_point_and_one_stage_grid_per_torque() {
     // Held: built once.
     assert_eq!(builds(&[], &[(4875.0, 22.6); 5]), (1, 1));
 }
+
+/// A clock that advances one second per reading (so every timed build takes
+/// a whole number of seconds, at least one).
+fn ticking_clock() -> f64 {
+    static TICKS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    TICKS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) as f64
+}
+
+#[test]
+fn build_timing_uses_the_lent_clock_and_leaves_results_alone() {
+    let run = |clock: bool| {
+        let mut pipe = Pipeline::new(&ParamSet::nasa_glenn(), PipelineSettings::default()).unwrap();
+        if clock {
+            pipe.time_builds_with(ticking_clock);
+        }
+        let mut blocks = Vec::new();
+        for rpm in [2000.0, 2500.0, 2500.0] {
+            let t = pipe.time();
+            pipe.push_drive(sample(t, rpm, 22.6)).unwrap();
+            let BlockOutcome::Block(b) = pipe.step_block() else {
+                panic!("stale")
+            };
+            blocks.push(b);
+        }
+        (blocks, pipe.propagator_builds())
+    };
+    let (untimed, plain) = run(false);
+    let (timed, counted) = run(true);
+    assert_eq!(untimed, timed, "timing changed the outputs");
+    assert_eq!((plain.tables, plain.stage_grids), (2, 1));
+    assert_eq!((counted.tables, counted.stage_grids), (2, 1));
+    assert_eq!((plain.table_seconds, plain.grid_seconds), (0.0, 0.0));
+    // Two table builds and one grid build, each timed by two readings.
+    assert!(counted.table_seconds >= 2.0, "{counted:?}");
+    assert!(counted.grid_seconds >= 1.0, "{counted:?}");
+}

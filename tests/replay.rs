@@ -250,3 +250,26 @@ fn bad_bags_give_one_line_errors_and_exit_code_2() {
     assert!(text.contains("40 messages"), "{text}");
     assert!(rec.join("metadata.yaml").exists());
 }
+
+#[test]
+fn the_replay_benchmark_reports_the_builds_and_their_time() {
+    let text = ok(&[
+        "bench",
+        "--replay",
+        "bags/runup",
+        "--config",
+        "bags/runup.yaml",
+    ]);
+    // "… 100 propagators built in X ms and 5 stage grids in Y ms of the wall time)"
+    let after = |key: &str| -> f64 {
+        let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key}: {text}")) + key.len()..];
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    assert!(text.contains("100 blocks"), "{text}");
+    assert!(text.contains("100 propagators built in"), "{text}");
+    assert!(text.contains("5 stage grids in"), "{text}");
+    let (tables_ms, grids_ms) = (after("propagators built in "), after("stage grids in "));
+    let wall_ms = 1e3 * after("recorded s in ");
+    assert!(tables_ms > 0.0 && grids_ms > 0.0, "{text}");
+    assert!(tables_ms + grids_ms < wall_ms, "{text}");
+}

@@ -6,7 +6,7 @@ use std::path::Path;
 use super::bench::Clock;
 use crate::config::ParamSet;
 use crate::ros::{Header, ShaftState, Time};
-use crate::session::replay::replay_bag;
+use crate::session::replay::replay_timed;
 use crate::session::{Input, Output, Received, Session};
 
 /// The session at a constant operating point: per-block cost of what the node runs.
@@ -53,20 +53,39 @@ pub fn bench_session(params: &ParamSet, seconds: f64) -> crate::Result<()> {
 }
 
 /// Replay of a recorded bag without writing one: the run's seconds per wall second.
+/// Seconds since the first call (the clock lent to the model to time its builds).
+fn seconds_since_start() -> f64 {
+    static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    START
+        .get_or_init(std::time::Instant::now)
+        .elapsed()
+        .as_secs_f64()
+}
+
 pub fn bench_replay(bag: &Path, params: &ParamSet) -> crate::Result<()> {
     let clock = Clock::start();
-    let report = replay_bag(bag, None, params, |_| {}, |_, _| {})?;
+    let report = replay_timed(
+        bag,
+        None,
+        params,
+        Some(seconds_since_start),
+        |_| {},
+        |_, _| {},
+    )?;
     let (wall, cpu) = clock.elapsed();
+    let b = report.builds;
     println!(
-        "replay of {}: {:.2} recorded s in {wall:.3} s wall = {:.1}x real time{} ({} blocks, {} harmonic reports; {} propagators and {} stage grids built)",
+        "replay of {}: {:.2} recorded s in {wall:.3} s wall = {:.1}x real time{} ({} blocks, {} harmonic reports; {} propagators built in {:.1} ms and {} stage grids in {:.1} ms of the wall time)",
         bag.display(),
         report.seconds,
         report.seconds / wall,
         cpu.map(|c| format!(", {:.1}x on CPU time", report.seconds / c)).unwrap_or_default(),
         report.blocks,
         report.harmonics,
-        report.builds.tables,
-        report.builds.stage_grids
+        b.tables,
+        b.table_seconds * 1e3,
+        b.stage_grids,
+        b.grid_seconds * 1e3
     );
     Ok(())
 }

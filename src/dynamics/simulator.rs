@@ -135,14 +135,23 @@ pub struct PropagatorCache {
     table: Option<CycleTable>,
     stages: Option<StageGrid>,
     built: BuildCounts,
+    clock: Option<BuildClock>,
 }
 
+/// A clock the caller lends to time the builds with, s (any origin). The
+/// model reads no clock of its own, and timing never changes results.
+pub type BuildClock = fn() -> f64;
+
 /// How many propagators and stage grids the simulators sharing a
-/// [`PropagatorCache`] built (what a run-up costs: one table per new speed).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+/// [`PropagatorCache`] built (what a run-up costs: one table per new speed),
+/// and, with a [`BuildClock`], how long they took.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BuildCounts {
     pub tables: u64,
     pub stage_grids: u64,
+    /// Time building tables and stage grids, s (0 without a clock).
+    pub table_seconds: f64,
+    pub grid_seconds: f64,
 }
 
 impl PropagatorCache {
@@ -156,6 +165,11 @@ impl PropagatorCache {
     /// The builds so far.
     pub fn builds(&self) -> BuildCounts {
         self.built
+    }
+
+    /// Time the builds from now on with `clock`.
+    pub fn time_builds_with(&mut self, clock: BuildClock) {
+        self.clock = Some(clock);
     }
 }
 
@@ -172,6 +186,7 @@ pub struct Simulator<'a> {
     pub(super) table: RefCell<Option<CycleTable>>,
     pub(super) stages: RefCell<Option<StageGrid>>,
     pub(super) built: Cell<BuildCounts>,
+    pub(super) clock: Option<BuildClock>,
     /// Whether the outputs carry ε and net Δh (channels Ste, Dh).
     pub(super) reports: bool,
 }
@@ -186,6 +201,7 @@ impl<'a> Simulator<'a> {
             table: RefCell::new(None),
             stages: RefCell::new(None),
             built: Cell::new(BuildCounts::default()),
+            clock: None,
             reports: true,
         }
     }
@@ -198,10 +214,11 @@ impl<'a> Simulator<'a> {
         steps_per_cycle: usize,
         cache: PropagatorCache,
     ) -> Self {
-        let sim = Self::new(system, steps_per_cycle);
+        let mut sim = Self::new(system, steps_per_cycle);
         sim.table.replace(cache.table);
         sim.stages.replace(cache.stages);
         sim.built.set(cache.built);
+        sim.clock = cache.clock;
         sim
     }
 
@@ -219,6 +236,7 @@ impl<'a> Simulator<'a> {
             table: self.table.into_inner(),
             stages: self.stages.into_inner(),
             built: self.built.get(),
+            clock: self.clock,
         }
     }
 

@@ -220,6 +220,17 @@ impl Simulator<'_> {
         (steps <= MAX_TABLE_STEPS).then_some(steps)
     }
 
+    /// `build()` and the seconds it took on the caller's clock (0 without one).
+    fn timed<T>(&self, build: impl FnOnce() -> T) -> (T, f64) {
+        let start = self.clock.map(|c| c());
+        let built = build();
+        let seconds = match (self.clock, start) {
+            (Some(c), Some(t0)) => c() - t0,
+            _ => 0.0,
+        };
+        (built, seconds)
+    }
+
     fn count(&self, f: impl FnOnce(&mut BuildCounts)) {
         let mut b = self.built.get();
         f(&mut b);
@@ -259,13 +270,23 @@ impl Simulator<'_> {
                 let grid = match cached {
                     Some(g) if g.matches(torque, omega_eval, steps) => g,
                     _ => {
-                        let basis = Arc::new(ToothBasis::new(self.system));
-                        self.count(|b| b.stage_grids += 1);
-                        StageGrid::build(basis, torque, omega_eval, steps)
+                        let (grid, seconds) = self.timed(|| {
+                            let basis = Arc::new(ToothBasis::new(self.system));
+                            StageGrid::build(basis, torque, omega_eval, steps)
+                        });
+                        self.count(|b| {
+                            b.stage_grids += 1;
+                            b.grid_seconds += seconds;
+                        });
+                        grid
                     }
                 };
-                self.count(|b| b.tables += 1);
-                let table = CycleTable::from_grid_reusing(&grid, omega, true, recycled);
+                let (table, seconds) =
+                    self.timed(|| CycleTable::from_grid_reusing(&grid, omega, true, recycled));
+                self.count(|b| {
+                    b.tables += 1;
+                    b.table_seconds += seconds;
+                });
                 self.stages.replace(Some(grid));
                 table
             }

@@ -10,7 +10,7 @@ use crate::acoustics::{spl_at, SplLevels, TransferFunction};
 use crate::config::ParamSet;
 use crate::dynamics::equations::{Channel, ALL_CHANNELS};
 use crate::dynamics::simulator::{
-    BuildCounts, DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator,
+    BuildClock, BuildCounts, DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator,
 };
 use crate::dynamics::GearSystem;
 use crate::error::Result;
@@ -175,6 +175,12 @@ impl Pipeline {
     /// Propagators and stage grids built so far (see [`BuildCounts`]).
     pub fn propagator_builds(&self) -> BuildCounts {
         self.cache.builds()
+    }
+
+    /// Time the propagator builds from now on with `clock` (a benchmark's;
+    /// results do not change).
+    pub fn time_builds_with(&mut self, clock: BuildClock) {
+        self.cache.time_builds_with(clock);
     }
 
     /// Model time of the next block start, s.

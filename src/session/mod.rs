@@ -317,6 +317,12 @@ impl Session {
         self.pipeline.propagator_builds()
     }
 
+    /// Time the propagator builds with a benchmark's `clock` (see
+    /// [`Pipeline::time_builds_with`]).
+    pub fn time_builds_with(&mut self, clock: crate::dynamics::simulator::BuildClock) {
+        self.pipeline.time_builds_with(clock);
+    }
+
     pub fn health(&self) -> Health {
         let mut h = self.health.clone();
         h.model_time_ns = self

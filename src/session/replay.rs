@@ -13,6 +13,7 @@ use super::record::SessionRecorder;
 use super::topics::TopicNames;
 use super::{Emitted, InputKind, Received, Session};
 use crate::config::ParamSet;
+use crate::dynamics::simulator::BuildClock;
 use crate::error::{Error, Result};
 use crate::recording::{BagReader, BagSummary, ReadOptions};
 use crate::ros::{JointState, RosMessage, ShaftState, SurfaceProfile};
@@ -29,7 +30,8 @@ pub struct ReplayReport {
     pub rejected: BTreeMap<String, u64>,
     /// Log-time span of the inputs, s.
     pub seconds: f64,
-    /// Propagators and stage grids the model built.
+    /// Propagators and stage grids the model built (and, from
+    /// [`replay_timed`], the time it took).
     pub builds: crate::dynamics::simulator::BuildCounts,
     /// The bag written, if any.
     pub bag: Option<BagSummary>,
@@ -99,6 +101,19 @@ pub fn replay_bag(
     input: &Path,
     out: Option<&Path>,
     params: &ParamSet,
+    on_output: impl FnMut(&Emitted),
+    progress: impl FnMut(u64, u64),
+) -> Result<ReplayReport> {
+    replay_timed(input, out, params, None, on_output, progress)
+}
+
+/// [`replay_bag`] whose report also gives the time the model spent building
+/// propagators, on the caller's `clock` (a benchmark's; the outputs are the same).
+pub fn replay_timed(
+    input: &Path,
+    out: Option<&Path>,
+    params: &ParamSet,
+    clock: Option<BuildClock>,
     mut on_output: impl FnMut(&Emitted),
     mut progress: impl FnMut(u64, u64),
 ) -> Result<ReplayReport> {
@@ -121,6 +136,9 @@ pub fn replay_bag(
         ));
     }
     let mut session = Session::new(params)?;
+    if let Some(clock) = clock {
+        session.time_builds_with(clock);
+    }
     let mut recorder = out
         .map(|dir| SessionRecorder::create(dir, params, &names))
         .transpose()?;
