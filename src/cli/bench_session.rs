@@ -52,7 +52,6 @@ pub fn bench_session(params: &ParamSet, seconds: f64) -> crate::Result<()> {
     Ok(())
 }
 
-/// Replay of a recorded bag without writing one: the run's seconds per wall second.
 /// Seconds since the first call (the clock lent to the model to time its builds).
 fn seconds_since_start() -> f64 {
     static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
@@ -62,6 +61,8 @@ fn seconds_since_start() -> f64 {
         .as_secs_f64()
 }
 
+/// Replay of a recorded bag without writing one: the run's seconds per wall
+/// second, and the share of the wall time the propagator builds took.
 pub fn bench_replay(bag: &Path, params: &ParamSet) -> crate::Result<()> {
     let clock = Clock::start();
     let report = replay_timed(

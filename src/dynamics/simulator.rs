@@ -186,6 +186,7 @@ pub struct Simulator<'a> {
     pub(super) table: RefCell<Option<CycleTable>>,
     pub(super) stages: RefCell<Option<StageGrid>>,
     pub(super) built: Cell<BuildCounts>,
+    /// The caller's clock the builds are timed with, if any.
     pub(super) clock: Option<BuildClock>,
     /// Whether the outputs carry ε and net Δh (channels Ste, Dh).
     pub(super) reports: bool,

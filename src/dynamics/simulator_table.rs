@@ -222,13 +222,14 @@ impl Simulator<'_> {
 
     /// `build()` and the seconds it took on the caller's clock (0 without one).
     fn timed<T>(&self, build: impl FnOnce() -> T) -> (T, f64) {
-        let start = self.clock.map(|c| c());
-        let built = build();
-        let seconds = match (self.clock, start) {
-            (Some(c), Some(t0)) => c() - t0,
-            _ => 0.0,
-        };
-        (built, seconds)
+        match self.clock {
+            Some(clock) => {
+                let start = clock();
+                let built = build();
+                (built, clock() - start)
+            }
+            None => (build(), 0.0),
+        }
     }
 
     fn count(&self, f: impl FnOnce(&mut BuildCounts)) {

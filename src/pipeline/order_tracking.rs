@@ -26,7 +26,7 @@ pub struct OrderTracker<const N: usize> {
     /// Mesh cycles per window: revolutions × z_p.
     cycles: usize,
     /// The samples with their twiddles, computed once when pushed (a window
-    /// is summed at every report, ~10 times per sample).
+    /// is summed at every report, so each sample several times).
     samples: VecDeque<(PhaseSample<N>, Complex<f64>)>,
 }
 
