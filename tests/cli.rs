@@ -415,15 +415,17 @@ fn geometry_json_keys_are_documented() {
 #[test]
 fn a_closed_output_pipe_ends_the_command_quietly() {
     use std::process::{Command, Stdio};
-    // As in `gearnoise params | head -1`, with the reader gone before the first line.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
+    // As in `gearnoise params | head -1`, with the reader gone before the first
+    // line: closed before the command starts (dropping it after the spawn
+    // raced the command, whose whole output fits in the pipe's buffer).
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
         .arg("params")
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    drop(child.stdout.take());
-    let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(141), "{stderr}");
     assert!(stderr.is_empty(), "{stderr}");

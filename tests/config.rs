@@ -98,6 +98,8 @@ const ANALYSIS_NAMES: &[&str] = &[
     "analysis.modal_damping_ratio",
     "analysis.harmonics",
     "analysis.steps_per_cycle",
+    // Added with the replay benchmark work (issue 5): the transient model's step cap.
+    "analysis.max_step_us",
 ];
 
 /// The node's block loop and recording parameters (issues 4 and 5 leave the names to us).

@@ -5,7 +5,7 @@ use gearnoise::analysis::analyze;
 use gearnoise::config::ParamSet;
 use gearnoise::dynamics::Method;
 use gearnoise::excitation::{GearSide, ToothSurface};
-use gearnoise::pipeline::{BlockOutcome, DriveSample, Pipeline, PipelineSettings};
+use gearnoise::pipeline::{BlockOutcome, DriveSample, Interpolation, Pipeline, PipelineSettings};
 
 fn sample(time: f64, speed_rpm: f64, torque_nm: f64) -> DriveSample {
     DriveSample {
@@ -361,4 +361,57 @@ fn build_timing_uses_the_lent_clock_and_leaves_results_alone() {
     // Two table builds and one grid build, each timed by two readings.
     assert!(counted.table_seconds >= 2.0, "{counted:?}");
     assert!(counted.grid_seconds >= 1.0, "{counted:?}");
+}
+
+/// a_px of 40 ms at 1000 → 1300 rpm (held per block, or linear between
+/// inputs), with steps no longer than `max_step_us` and only 16 steps per
+/// cycle, so that the step cap alone sets the step length.
+fn low_speed_accel(max_step_us: f64, interpolation: Interpolation) -> Vec<f64> {
+    let settings = PipelineSettings {
+        steps_per_cycle: 16,
+        max_step_seconds: max_step_us * 1e-6,
+        interpolation,
+        ..PipelineSettings::default()
+    };
+    let mut pipe = Pipeline::new(&ParamSet::nasa_glenn(), settings).unwrap();
+    // Every input up front (10 ms apart), so that linear interpolation ramps
+    // each block from one to the next.
+    for (k, rpm) in [1000.0, 1100.0, 1200.0, 1300.0, 1300.0, 1300.0]
+        .iter()
+        .enumerate()
+    {
+        pipe.push_drive(sample(0.01 * k as f64, *rpm, 22.6))
+            .unwrap();
+    }
+    let mut accel = Vec::new();
+    for _ in 0..5 {
+        let BlockOutcome::Block(b) = pipe.step_block() else {
+            panic!("stale")
+        };
+        accel.extend_from_slice(&b.accel[0]);
+    }
+    accel
+}
+
+/// RMS of the difference relative to the RMS of `reference`.
+fn relative_rms(a: &[f64], reference: &[f64]) -> f64 {
+    assert_eq!(a.len(), reference.len());
+    let diff: f64 = a.iter().zip(reference).map(|(x, r)| (x - r).powi(2)).sum();
+    let norm: f64 = reference.iter().map(|r| r * r).sum();
+    (diff / norm).sqrt()
+}
+
+#[test]
+fn the_longest_step_sets_the_low_speed_accuracy_at_fourth_order() {
+    for interpolation in [Interpolation::Hold, Interpolation::Linear] {
+        let reference = low_speed_accel(0.625, interpolation);
+        let errors: Vec<f64> = [20.0, 10.0, 5.0]
+            .iter()
+            .map(|&us| relative_rms(&low_speed_accel(us, interpolation), &reference))
+            .collect();
+        println!("{interpolation:?}: relative RMS error at 20 / 10 / 5 µs: {errors:?}");
+        for w in errors.windows(2) {
+            assert!(w[0] > 8.0 * w[1], "{interpolation:?}: {errors:?}");
+        }
+    }
 }

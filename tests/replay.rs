@@ -161,6 +161,64 @@ fn what_if_overrides_change_the_outputs_not_the_inputs() {
     assert!(differing > va.len() / 2, "only {differing} blocks changed");
 }
 
+/// Every harmonic level (L_px, L_py) of a bag, report after report.
+fn levels(rows: &Rows) -> Vec<(f64, f64)> {
+    on_topic(rows, "/gearnoise/harmonics")
+        .iter()
+        .flat_map(|r| from_cdr_payload::<HarmonicSpl>(&r.3).unwrap().harmonics)
+        .map(|l| (l.spl_px_db, l.spl_py_db))
+        .collect()
+}
+
+#[test]
+fn a_coarser_grid_trades_a_stated_accuracy_for_replay_speed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = |name: &str, sets: &[&str]| {
+        let out = tmp.path().join(name);
+        let mut args = vec!["replay", "bags/runup", "-o", s(&out)];
+        args.extend(["--config", "bags/runup.yaml"]);
+        for set in sets {
+            args.extend(["--set", set]);
+        }
+        ok(&args);
+        rows(&out)
+    };
+    let fine = replay("fine", &[]);
+    let coarse = replay(
+        "coarse",
+        &["analysis.max_step_us=20", "analysis.steps_per_cycle=64"],
+    );
+    let (a, b) = (levels(&fine), levels(&coarse));
+    assert_eq!(a.len(), 35);
+    assert_eq!(a.len(), b.len());
+    // (measured: 0.026 dB at most, against a 0.5 µs / 1024-step reference)
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x.0 - y.0).abs().max((x.1 - y.1).abs()))
+        .fold(0.0, f64::max);
+    assert!(
+        worst > 0.0 && worst < 0.1,
+        "largest level change {worst} dB"
+    );
+    // Out of range: one line naming the parameter and what it accepts.
+    let o = gearnoise(&[
+        "replay",
+        "bags/runup",
+        "-o",
+        s(&tmp.path().join("bad")),
+        "--set",
+        "analysis.max_step_us=0",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("analysis.max_step_us") && err.contains("[0.1, 1000]"),
+        "{err}"
+    );
+}
+
 #[test]
 fn run_up_fixtures_match_their_generating_commands() {
     let tmp = tempfile::tempdir().unwrap();

@@ -102,7 +102,8 @@ pub fn run(args: &BenchArgs) -> crate::Result<()> {
     let rpm = params.f64("operating.speed_rpm");
     let torque = params.f64("operating.torque_nm");
     let steps = params.int("analysis.steps_per_cycle") as usize;
-    let sim = Simulator::new(&system, steps);
+    let sim =
+        Simulator::new(&system, steps).with_max_step(params.f64("analysis.max_step_us") * 1e-6);
     let dt = 1.0 / args.sample_rate_hz;
     let samples = (args.seconds * args.sample_rate_hz).round() as usize;
     let block = args.block.max(1);

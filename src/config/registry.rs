@@ -241,6 +241,13 @@ const ANALYSIS: &[ParamSpec] = &[
         I(256),
         "integration steps per mesh cycle (besides the event times the integrator steps onto)",
     ),
+    p(
+        "analysis.max_step_us",
+        "µs",
+        float(0.1, 1000.0),
+        F(5.0),
+        "longest integration step of the transient model (node, replay, demo): sets the accuracy at low speed; longer is faster and less accurate",
+    ),
 ];
 
 /// The virtual-sensor node's block loop and input handling (also used by

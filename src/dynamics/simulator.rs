@@ -122,8 +122,11 @@ impl PhaseLaw {
 /// build costs about as much as 5 ms of RK4 at the reference point).
 pub(super) const MIN_TABLE_SECONDS: f64 = 5e-3;
 
-/// Longest step when the mesh barely moves (near zero speed), s.
-pub(super) const MAX_STEP_SECONDS: f64 = 5e-6;
+/// Longest integration step by default, s (`analysis.max_step_us`): at low
+/// speed, where `steps_per_cycle` alone would make long steps, this sets the
+/// accuracy (the highest natural frequency of the reference gear, 5.1 kHz, is
+/// then resolved at ω h ≤ 0.16).
+pub const MAX_STEP_SECONDS: f64 = 5e-6;
 
 /// The propagator of the last constant operating point a [`Simulator`] used
 /// and the stage points it was built from (which serve every speed at that
@@ -180,6 +183,8 @@ pub struct Simulator<'a> {
     /// Event phases τ̄ of one mesh cycle.
     events: Vec<f64>,
     pub(super) steps_per_cycle: usize,
+    /// Longest integration step, s (see [`MAX_STEP_SECONDS`]).
+    pub(super) max_step_seconds: f64,
     /// The propagator of the last constant operating point and its stage
     /// points (pure functions of (Ω_p, T_p) and of (T_p, grid), so keeping
     /// them never changes results).
@@ -199,6 +204,7 @@ impl<'a> Simulator<'a> {
             system,
             events: cycle_events(&system.mesh),
             steps_per_cycle,
+            max_step_seconds: MAX_STEP_SECONDS,
             table: RefCell::new(None),
             stages: RefCell::new(None),
             built: Cell::new(BuildCounts::default()),
@@ -221,6 +227,13 @@ impl<'a> Simulator<'a> {
         sim.built.set(cache.built);
         sim.clock = cache.clock;
         sim
+    }
+
+    /// Steps no longer than `seconds` (default [`MAX_STEP_SECONDS`]): the
+    /// accuracy a long replay may trade for speed (RK4 errors scale as h⁴).
+    pub fn with_max_step(mut self, seconds: f64) -> Self {
+        self.max_step_seconds = seconds;
+        self
     }
 
     /// Leave the reported quantities ε and net Δh (channels `Ste`, `Dh`) at 0
@@ -378,8 +391,8 @@ impl<'a> Simulator<'a> {
                 } else {
                     (s_end, phase_end, self.is_event(phase_end))
                 };
-                if s_next - s > MAX_STEP_SECONDS {
-                    s_next = s + MAX_STEP_SECONDS;
+                if s_next - s > self.max_step_seconds {
+                    s_next = s + self.max_step_seconds;
                     hi = law.phase(s_next);
                     jump = false;
                 }

@@ -18,7 +18,7 @@ use super::coefficients::{dynamic_coefficients, mesh_coefficients};
 use super::equations::{motion, outputs, Outputs, State, DOF};
 use super::propagator::{CycleTable, ToothBasis, N};
 use super::rk4::{rk4_step, StagePoint};
-use super::simulator::{BuildCounts, DriveRamp, PhaseLaw, SimState, Simulator, MAX_STEP_SECONDS};
+use super::simulator::{BuildCounts, DriveRamp, PhaseLaw, SimState, Simulator};
 use super::stage_grid::StageGrid;
 use crate::gear::rpm_to_rad_per_s;
 
@@ -205,11 +205,12 @@ pub(super) const MAX_TABLE_STEPS: usize = 8192;
 impl Simulator<'_> {
     /// Steps per cycle of the table at pinion speed Ω_p (rad/s): the grid of the
     /// RK4 path, `steps_per_cycle`, refined by whole multiples so that no step
-    /// is longer than [`MAX_STEP_SECONDS`] at low speed; `None` beyond
+    /// is longer than the simulator's longest step
+    /// ([`super::simulator::MAX_STEP_SECONDS`] by default) at low speed; `None` beyond
     /// [`MAX_TABLE_STEPS`].
     pub(super) fn table_steps(&self, omega_p: f64) -> Option<usize> {
         let f_m = self.system.mesh.pair.mesh_rate(omega_p);
-        let cap = (1.0 / (f_m * MAX_STEP_SECONDS)).ceil();
+        let cap = (1.0 / (f_m * self.max_step_seconds)).ceil();
         if !cap.is_finite() || cap > MAX_TABLE_STEPS as f64 {
             return None;
         }

@@ -11,6 +11,7 @@ use crate::config::ParamSet;
 use crate::dynamics::equations::{Channel, ALL_CHANNELS};
 use crate::dynamics::simulator::{
     BuildClock, BuildCounts, DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator,
+    MAX_STEP_SECONDS,
 };
 use crate::dynamics::GearSystem;
 use crate::error::Result;
@@ -25,6 +26,8 @@ pub struct PipelineSettings {
     pub sample_rate_hz: f64,
     /// Integration steps per mesh cycle.
     pub steps_per_cycle: usize,
+    /// Longest integration step, s.
+    pub max_step_seconds: f64,
     /// Pinion revolutions of the order-tracking window.
     pub revolutions: usize,
     /// Mesh harmonics reported.
@@ -42,6 +45,7 @@ impl Default for PipelineSettings {
             block_samples: 512,
             sample_rate_hz: 51_200.0,
             steps_per_cycle: 256,
+            max_step_seconds: MAX_STEP_SECONDS,
             revolutions: 10,
             harmonics: 5,
             input_timeout_s: 0.5,
@@ -307,6 +311,7 @@ impl Pipeline {
                 self.settings.steps_per_cycle,
                 std::mem::take(&mut self.cache),
             )
+            .with_max_step(self.settings.max_step_seconds)
             .without_reports();
             let start_phase = self.sim.phase;
             let teeth = self.system.mesh.pair.spec.pinion.teeth;

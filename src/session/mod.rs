@@ -46,7 +46,7 @@ pub struct SessionSettings {
 
 impl SessionSettings {
     /// The settings the `node.*` parameters (and `analysis.harmonics`,
-    /// `analysis.steps_per_cycle`) describe.
+    /// `analysis.steps_per_cycle`, `analysis.max_step_us`) describe.
     pub fn from_params(p: &ParamSet) -> Result<Self> {
         let rate = p.f64("node.sample_rate_hz");
         let block_s = p.f64("node.block_duration_ms") * 1e-3;
@@ -74,6 +74,7 @@ impl SessionSettings {
                 block_samples: samples as usize,
                 sample_rate_hz: rate,
                 steps_per_cycle: p.int("analysis.steps_per_cycle") as usize,
+                max_step_seconds: p.f64("analysis.max_step_us") * 1e-6,
                 revolutions: p.int("node.order_revolutions") as usize,
                 harmonics: p.int("analysis.harmonics") as usize,
                 input_timeout_s: p.f64("node.input_timeout_s"),
