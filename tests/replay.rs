@@ -330,4 +330,25 @@ fn the_replay_benchmark_reports_the_builds_and_their_time() {
     let wall_ms = 1e3 * after("recorded s in ");
     assert!(tables_ms > 0.0 && grids_ms > 0.0, "{text}");
     assert!(tables_ms + grids_ms < wall_ms, "{text}");
+    assert!(
+        text.contains("grid: analysis.steps_per_cycle = 256, analysis.max_step_us = 5\n"),
+        "{text}"
+    );
+    // On a coarser grid the line says which grid ran.
+    let coarse = ok(&[
+        "bench",
+        "--replay",
+        "bags/runup",
+        "--config",
+        "bags/runup.yaml",
+        "--set",
+        "analysis.max_step_us=20",
+        "--set",
+        "analysis.steps_per_cycle=64",
+    ]);
+    assert!(
+        coarse.contains("grid: analysis.steps_per_cycle = 64, analysis.max_step_us = 20\n"),
+        "{coarse}"
+    );
+    assert!(coarse.contains("100 propagators built in"), "{coarse}");
 }

@@ -88,5 +88,11 @@ pub fn bench_replay(bag: &Path, params: &ParamSet) -> crate::Result<()> {
         b.stage_grids,
         b.grid_seconds * 1e3
     );
+    // The grid sets both the accuracy and the speed (docs/recording.md).
+    println!(
+        "grid: analysis.steps_per_cycle = {}, analysis.max_step_us = {}",
+        params.int("analysis.steps_per_cycle"),
+        params.f64("analysis.max_step_us")
+    );
     Ok(())
 }
