@@ -99,6 +99,64 @@ fn replaying_the_demo_recording_reproduces_its_outputs_bit_for_bit() {
 }
 
 #[test]
+fn a_replay_runs_on_the_parameters_the_run_was_recorded_with() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    // A run on a configuration of its own: 25.6 kHz, a stiffer pinion bearing.
+    ok(&[
+        "demo",
+        "--seconds",
+        "0.3",
+        "--config",
+        "bags/runup.yaml",
+        "--set",
+        "bearings.pinion.kx_mn_per_m=30",
+        "--out",
+        s(&run),
+    ]);
+    // Replayed with no configuration given: the same outputs, bit for bit.
+    let again = tmp.path().join("again");
+    let text = ok(&["replay", s(&run), "-o", s(&again)]);
+    assert!(
+        text.contains("parameters: as recorded in the bag"),
+        "{text}"
+    );
+    let (recorded, replayed) = (rows(&run), rows(&again));
+    assert_eq!(
+        recorded, replayed,
+        "replay on the recorded parameters differs"
+    );
+    // Told to ignore them, it runs the preset (51.2 kHz) and says so; --set
+    // still overrides the recorded ones.
+    let preset = tmp.path().join("preset");
+    let text = ok(&[
+        "replay",
+        s(&run),
+        "-o",
+        s(&preset),
+        "--no-recorded-parameters",
+    ]);
+    assert!(text.contains("the recorded ones ignored"), "{text}");
+    let first = |rows: &Rows| -> VibrationBlock {
+        from_cdr_payload(&on_topic(rows, "/gearnoise/vibration")[0].3).unwrap()
+    };
+    assert_eq!(first(&recorded).sample_rate_hz, 25_600.0);
+    assert_eq!(first(&rows(&preset)).sample_rate_hz, 51_200.0);
+    let over = tmp.path().join("over");
+    ok(&[
+        "replay",
+        s(&run),
+        "-o",
+        s(&over),
+        "--set",
+        "bearings.pinion.kx_mn_per_m=23",
+    ]);
+    let o = first(&rows(&over));
+    assert_eq!(o.sample_rate_hz, 25_600.0);
+    assert_ne!(o.accel_px, first(&recorded).accel_px);
+}
+
+#[test]
 fn independent_readers_decode_every_message_of_a_replayed_bag() {
     let tmp = tempfile::tempdir().unwrap();
     let (demo, out) = (tmp.path().join("demo"), tmp.path().join("out"));
@@ -118,6 +176,18 @@ fn independent_readers_decode_every_message_of_a_replayed_bag() {
         );
         let first = &m["first"]["/gearnoise/vibration"];
         assert_eq!(first["accel_px"].as_array().unwrap().len(), 512);
+        // The parameters the run was made with, every one as `--set` takes it.
+        let recorded = &m["metadata"]["gearnoise/parameters"]["values"];
+        assert_eq!(recorded["format_version"], "1", "{m}");
+        let mut p = gearnoise::config::ParamSet::preset("nasa-glenn").unwrap();
+        p.apply_set("gear.pinion.teeth=31").unwrap();
+        for (name, value) in recorded.as_object().unwrap() {
+            if name != "format_version" {
+                p.apply_set(&format!("{name}={}", value.as_str().unwrap()))
+                    .unwrap();
+            }
+        }
+        assert_eq!(p, gearnoise::config::ParamSet::nasa_glenn(), "{recorded}");
         for path in [bag.as_path(), file.as_path()] {
             let r = run_script("read_rosbags.py", &[path]);
             assert_eq!(r["reader_counts"], want, "rosbags Reader on {path:?}: {r}");

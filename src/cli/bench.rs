@@ -10,7 +10,7 @@ use std::time::Instant;
 use clap::Args;
 
 use super::bench_session::{bench_replay, bench_session};
-use super::ConfigArgs;
+use super::RecordedConfigArgs;
 use crate::analysis::analyze_system;
 use crate::dynamics::simulator::{DriveRamp, SimState, Simulator};
 use crate::dynamics::{GearSystem, Method};
@@ -18,7 +18,7 @@ use crate::dynamics::{GearSystem, Method};
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     #[command(flatten)]
-    config: ConfigArgs,
+    config: RecordedConfigArgs,
     /// Simulated seconds of the transient run.
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
@@ -91,7 +91,7 @@ pub fn run(args: &BenchArgs) -> crate::Result<()> {
     if let Some(seconds) = args.compare_seconds {
         return super::bench_compare::bench_compare(seconds, args.sample_rate_hz);
     }
-    let params = args.config.load()?;
+    let (params, _) = args.config.load_for(args.replay.as_deref())?;
     if let Some(bag) = &args.replay {
         return bench_replay(bag, &params);
     }

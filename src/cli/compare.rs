@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::ConfigArgs;
+use super::RecordedConfigArgs;
 use crate::compare::{
     self, plots::write_plots, unit_scale, CompareError, CompareOptions, OrderSettings, Request,
     Sampling, Scaling, SegmentBins, StreamSpec,
@@ -14,7 +14,7 @@ use crate::compare::{
 #[derive(Debug, Args)]
 pub struct CompareArgs {
     #[command(flatten)]
-    config: ConfigArgs,
+    config: RecordedConfigArgs,
     /// The recorded run: a bag directory or an .mcap file.
     input: PathBuf,
     /// Measured stream, TOPIC:FIELD (e.g. /rig/accel_pinion:linear_acceleration.x).
@@ -23,8 +23,9 @@ pub struct CompareArgs {
     /// Predicted stream, TOPIC:FIELD (default: /gearnoise/vibration:accel_px).
     #[arg(long, value_name = "TOPIC:FIELD", conflicts_with = "replay")]
     predicted: Option<String>,
-    /// Predict by replaying the model (--config/--set parameters) on the
-    /// recorded inputs; FIELD is the VibrationBlock array (default accel_px).
+    /// Predict by replaying the model on the recorded inputs (with the
+    /// parameters recorded in the bag, then --config/--set); FIELD is the
+    /// VibrationBlock array (default accel_px).
     #[arg(long, value_name = "FIELD", num_args = 0..=1, default_missing_value = "accel_px")]
     replay: Option<String>,
     /// Unit of the measured values: m/s2 or g.
@@ -102,7 +103,8 @@ fn request(text: &str, scale: f64, sample_rate_hz: Option<f64>) -> Result<Reques
 }
 
 fn options(args: &CompareArgs) -> crate::Result<CompareOptions> {
-    let params = args.config.load()?;
+    let bag = args.replay.is_some().then_some(args.input.as_path());
+    let (params, _) = args.config.load_for(bag)?;
     let shaft = || -> Result<String, CompareError> {
         compare::topic_of_type(&args.input, compare::SHAFT_STATE_TYPE)?.ok_or_else(|| {
             CompareError::Speed(format!(

@@ -14,12 +14,13 @@ mod progress;
 mod replay;
 mod sweep;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
 use crate::config::ParamSet;
+use crate::session::recorded_params::apply_recorded_from;
 
 /// Exit code for bad input (configuration, files, usage).
 pub const EXIT_BAD_INPUT: u8 = 2;
@@ -85,14 +86,45 @@ pub struct ConfigArgs {
 impl ConfigArgs {
     /// The preset, overlaid by the config files, then by every `--set`.
     pub fn load(&self) -> crate::Result<ParamSet> {
+        Ok(self.load_over_recording(None)?.0)
+    }
+
+    /// The preset, overlaid by the parameters recorded in `bag` (if it holds
+    /// them), then by the config files, then by every `--set`; and whether the
+    /// bag's parameters were applied.
+    pub fn load_over_recording(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, bool)> {
         let mut params = ParamSet::preset(&self.preset)?;
+        let recorded = match bag {
+            Some(bag) => apply_recorded_from(&mut params, bag)?,
+            None => false,
+        };
         for file in &self.config {
             params.apply_file(file)?;
         }
         for assignment in &self.set {
             params.apply_set(assignment)?;
         }
-        Ok(params)
+        Ok((params, recorded))
+    }
+}
+
+/// Parameter sources of a command that runs the model on a recorded bag: by
+/// default the parameters the bag was recorded with come between the preset
+/// and the config files.
+#[derive(Debug, Args, Clone)]
+pub struct RecordedConfigArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// Ignore the parameters recorded in the bag: start from --preset.
+    #[arg(long)]
+    pub no_recorded_parameters: bool,
+}
+
+impl RecordedConfigArgs {
+    /// [`ConfigArgs::load_over_recording`] of `bag`, unless told to ignore it.
+    pub fn load_for(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, bool)> {
+        let bag = bag.filter(|_| !self.no_recorded_parameters);
+        self.config.load_over_recording(bag)
     }
 }
 

@@ -6,7 +6,7 @@ use std::time::Instant;
 use clap::Args;
 
 use super::progress::Progress;
-use super::ConfigArgs;
+use super::RecordedConfigArgs;
 use crate::recording::{recover, reindex, Damage};
 use crate::session::replay::replay_bag;
 
@@ -18,11 +18,11 @@ pub struct ReplayArgs {
     #[arg(short = 'o', long = "out")]
     out: PathBuf,
     #[command(flatten)]
-    config: ConfigArgs,
+    config: RecordedConfigArgs,
 }
 
 pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
-    let params = args.config.load()?;
+    let (params, recorded) = args.config.load_for(Some(&args.input))?;
     let start = Instant::now();
     let mut progress = None::<Progress>;
     let report = replay_bag(
@@ -48,6 +48,14 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
         report.seconds / wall.max(1e-9),
         report.blocks,
         report.harmonics
+    );
+    println!(
+        "parameters: {}",
+        match (recorded, args.config.no_recorded_parameters) {
+            (true, _) => "as recorded in the bag, then --config and --set",
+            (false, true) => "--preset, --config and --set (the recorded ones ignored)",
+            (false, false) => "--preset, --config and --set (the bag holds none)",
+        }
     );
     for (field, n) in &report.rejected {
         println!("rejected {field}: {n}");

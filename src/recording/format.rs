@@ -110,6 +110,8 @@ pub(crate) struct FileIndex {
     pub chunks: Vec<ChunkRef>,
     /// Messages per channel.
     pub counts: BTreeMap<u16, u64>,
+    /// Metadata records by name (the first of each name).
+    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
     /// Span of all messages.
     pub span: Span,
     /// True when the summary was used (no scan).
@@ -237,6 +239,11 @@ pub(crate) fn decode_chunk(buf: &[u8], offset: u64) -> Result<DecodedChunk, Prob
     Ok(out)
 }
 
+/// Keeps the first metadata record of each name.
+fn add_metadata(idx: &mut FileIndex, md: mcap::records::Metadata) {
+    idx.metadata.entry(md.name).or_insert(md.metadata);
+}
+
 /// Checks the leading magic and reads the header record's profile.
 pub(crate) fn read_header(buf: &[u8]) -> Result<String, Problem> {
     if !buf.starts_with(MAGIC) {
@@ -314,6 +321,31 @@ pub(crate) fn read_summary(buf: &[u8]) -> Result<Option<FileIndex>, Problem> {
                 start: c.message_start_time,
             }),
             Record::Statistics(s) => stats = Some(s),
+            Record::MetadataIndex(m) => {
+                let offset = usize::try_from(m.offset).unwrap_or(usize::MAX);
+                if offset >= start {
+                    return Err((
+                        at as u64,
+                        format!(
+                            "metadata index `{}` points outside the data section",
+                            m.name
+                        ),
+                    ));
+                }
+                let rec = record_at(&buf[..start], offset)?;
+                match parse(&rec, offset)? {
+                    Record::Metadata(md) => add_metadata(&mut idx, md),
+                    _ => {
+                        return Err((
+                            m.offset,
+                            format!(
+                                "metadata index `{}` does not point to a metadata record",
+                                m.name
+                            ),
+                        ))
+                    }
+                }
+            }
             Record::SummaryOffset(_) => break,
             _ => {}
         }
@@ -396,7 +428,7 @@ pub(crate) fn scan(buf: &[u8], profile: String, tolerant: bool) -> Result<FileIn
                 Err(p) if tolerant => idx.damage.push(p),
                 Err(p) => return Err(p),
             },
-            op::SCHEMA | op::CHANNEL => match parse(&rec, at) {
+            op::SCHEMA | op::CHANNEL | op::METADATA => match parse(&rec, at) {
                 Ok(Record::Schema { header, data }) => {
                     let (id, s) = schema_def(header, &data, at as u64)?;
                     idx.schemas.insert(id, s);
@@ -405,6 +437,7 @@ pub(crate) fn scan(buf: &[u8], profile: String, tolerant: bool) -> Result<FileIn
                     let (id, c) = channel_def(c, at as u64);
                     idx.channels.insert(id, c);
                 }
+                Ok(Record::Metadata(md)) => add_metadata(&mut idx, md),
                 Ok(_) => {}
                 Err(p) if tolerant => idx.damage.push(p),
                 Err(p) => return Err(p),

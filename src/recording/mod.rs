@@ -12,7 +12,8 @@
 //!   with message encoding `cdr` and channel metadata `offered_qos_profiles`;
 //! - zstd-compressed chunks (configurable), message indexes, chunk indexes, statistics and a
 //!   summary with CRCs; a `rosbag2` metadata record (`serialized_metadata` = the text of
-//!   `metadata.yaml`, `ros_distro` = `jazzy`) at the end of each file;
+//!   `metadata.yaml`, `ros_distro` = `jazzy`) at the end of each file, and the caller's
+//!   [`WriterOptions::metadata_records`] at the start of each file;
 //! - a chunk is closed at least every [`WriterOptions::flush_interval`] of log time, so a
 //!   crashed recording loses at most that much: everything up to the last closed chunk is
 //!   salvaged by [`BagReader`] in tolerant mode or by [`recover`];

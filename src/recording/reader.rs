@@ -1,7 +1,7 @@
 //! [`BagReader`]: reads a bag directory or a single `.mcap` in log-time order.
 
 use std::cmp::{Ordering, Reverse};
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BTreeMap, BinaryHeap, HashMap};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -284,6 +284,22 @@ impl BagReader {
             channels,
         });
         Ok(())
+    }
+
+    /// The MCAP metadata record `name` of the first file that has one (key → value).
+    pub fn metadata_record(&self, name: &str) -> Option<&BTreeMap<String, String>> {
+        self.files.iter().find_map(|f| f.index.metadata.get(name))
+    }
+
+    /// Every MCAP metadata record by name (of the first file that has each).
+    pub fn metadata_records(&self) -> BTreeMap<&str, &BTreeMap<String, String>> {
+        let mut all = BTreeMap::new();
+        for f in &self.files {
+            for (name, record) in &f.index.metadata {
+                all.entry(name.as_str()).or_insert(record);
+            }
+        }
+        all
     }
 
     /// Topics, in order of first appearance.

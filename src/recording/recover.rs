@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::metadata::{BagMetadata, TopicMetadata, TopicWithCount};
 use super::reader::{BagReader, Damage, ReadOptions};
 use super::writer::{BagWriter, TopicSpec, WriterOptions};
-use super::{MESSAGE_ENCODING, METADATA_FILE};
+use super::{MESSAGE_ENCODING, METADATA_FILE, ROSBAG2_METADATA_RECORD};
 use crate::error::{Error, Result};
 
 /// What [`recover`] salvaged.
@@ -23,7 +23,8 @@ pub struct RecoveryReport {
 
 /// Salvages every complete chunk of the bag directory or `.mcap` file `input` into a new,
 /// valid bag directory `output` (which must not exist, or be empty), in log-time order, with
-/// default [`WriterOptions`].
+/// default [`WriterOptions`]. The metadata records found (but the rosbag2 one, which is
+/// written afresh) are carried over.
 pub fn recover(input: impl AsRef<Path>, output: impl AsRef<Path>) -> Result<RecoveryReport> {
     recover_with(input, output, WriterOptions::default())
 }
@@ -32,10 +33,18 @@ pub fn recover(input: impl AsRef<Path>, output: impl AsRef<Path>) -> Result<Reco
 pub fn recover_with(
     input: impl AsRef<Path>,
     output: impl AsRef<Path>,
-    options: WriterOptions,
+    mut options: WriterOptions,
 ) -> Result<RecoveryReport> {
     let (input, output) = (input.as_ref(), output.as_ref());
     let reader = BagReader::open_with(input, ReadOptions { tolerant: true })?;
+    for (name, record) in reader.metadata_records() {
+        let known = options.metadata_records.iter().any(|(n, _)| n == name);
+        if name != ROSBAG2_METADATA_RECORD && !known {
+            options
+                .metadata_records
+                .push((name.to_string(), record.clone()));
+        }
+    }
     let mut writer = BagWriter::create(output, options)?;
     let ids = reader
         .topics()

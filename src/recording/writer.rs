@@ -62,6 +62,9 @@ pub struct WriterOptions {
     pub flush_interval: Duration,
     /// File splitting (default: never).
     pub split: Split,
+    /// MCAP metadata records (name, key → value) written at the start of every file, before
+    /// any message, so that they survive a crash with the first chunk (default none).
+    pub metadata_records: Vec<(String, BTreeMap<String, String>)>,
 }
 
 impl Default for WriterOptions {
@@ -74,6 +77,7 @@ impl Default for WriterOptions {
             chunk_size: 1 << 20,
             flush_interval: Duration::from_secs(1),
             split: Split::default(),
+            metadata_records: Vec::new(),
         }
     }
 }
@@ -465,6 +469,19 @@ impl BagWriter {
         };
         for (i, t) in self.topics.iter().enumerate() {
             Self::register(&mut f, &t.spec, i)?;
+        }
+        for (name, metadata) in &self.options.metadata_records {
+            let record = Metadata {
+                name: name.clone(),
+                metadata: metadata.clone(),
+            };
+            f.mcap.write_metadata(&record).map_err(|e| {
+                Error::recording(
+                    &f.path,
+                    Some(f.len.load(Ordering::Relaxed)),
+                    format!("cannot write metadata record `{name}`: {e}"),
+                )
+            })?;
         }
         self.file = Some(f);
         self.stats.files += 1;

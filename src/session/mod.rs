@@ -15,6 +15,7 @@
 //!   every input received up to `now` before calling [`Session::advance_to`]`(now)`.
 
 pub mod record;
+pub mod recorded_params;
 pub mod replay;
 pub mod topics;
 

@@ -4,6 +4,7 @@
 use std::path::Path;
 use std::time::Duration;
 
+use super::recorded_params::parameters_record;
 use super::topics::{self, TopicNames, TopicQos};
 use super::{Emitted, Input, Output, Received};
 use crate::config::ParamSet;
@@ -30,7 +31,8 @@ pub struct SessionRecorder {
     clock: Option<TopicId>,
 }
 
-/// The writer options the `record.*` parameters describe.
+/// The writer options the `record.*` parameters describe, with the whole
+/// parameter set as a metadata record ([`super::recorded_params`]).
 pub fn writer_options(params: &ParamSet) -> WriterOptions {
     let positive = |name: &str| Some(params.f64(name)).filter(|v| *v > 0.0);
     WriterOptions {
@@ -40,6 +42,7 @@ pub fn writer_options(params: &ParamSet) -> WriterOptions {
             max_bytes: positive("record.split_size_mb").map(|mb| (mb * 1e6) as u64),
             max_duration: positive("record.split_duration_s").map(Duration::from_secs_f64),
         },
+        metadata_records: vec![parameters_record(params)],
         ..WriterOptions::default()
     }
 }

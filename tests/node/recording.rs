@@ -9,6 +9,7 @@ use super::scene::*;
 use crate::common::cli::succeeded;
 use crate::common::netns::signal;
 use gearnoise::recording::BagReader;
+use gearnoise::ros::{from_cdr_payload, VibrationBlock};
 
 #[test]
 fn sigint_and_sigterm_finish_the_recording() {
@@ -230,7 +231,21 @@ fn replaying_a_node_recording_reproduces_its_outputs_exactly() {
     let dir = scene.dir();
     let bag = dir.join("live");
     let bag_s = bag.display().to_string();
-    let mut node = scene.spawn("node", &["node", "--record", &bag_s]);
+    // A configuration of its own, which the replay is not told: it comes from
+    // the parameters the bag records.
+    let mut node = scene.spawn(
+        "node",
+        &[
+            "node",
+            "--record",
+            &bag_s,
+            "--ros-args",
+            "-p",
+            "node.sample_rate_hz:=25600.0",
+            "-p",
+            "bearings.pinion.kx_mn_per_m:=30.0",
+        ],
+    );
     let mut publisher = scene.spawn(
         "publisher",
         &[
@@ -248,6 +263,17 @@ fn replaying_a_node_recording_reproduces_its_outputs_exactly() {
     stop(&mut node, "INT", dir);
     let replayed = dir.join("replayed");
     succeeded(&["replay", &bag_s, "-o", replayed.to_str().unwrap()]);
+    let first_block: VibrationBlock = from_cdr_payload(
+        &BagReader::open(&bag)
+            .unwrap()
+            .messages()
+            .map(|m| m.unwrap())
+            .find(|m| m.topic.topic == "/gearnoise/vibration")
+            .unwrap()
+            .data,
+    )
+    .unwrap();
+    assert_eq!(first_block.sample_rate_hz, 25_600.0);
     let payloads = |path: &Path, topic: &str| -> Vec<Vec<u8>> {
         BagReader::open(path)
             .unwrap()

@@ -3,7 +3,8 @@
 Usage: read_mcap.py FILE.mcap [FILE.mcap ...]
 Prints one JSON object: {"counts": {topic: n}, "profile": ..., "first": {topic: fields},
 "last": {topic: fields}, "seq_contiguous": {topic: bool} (for fields named `seq`),
-"metadata": {record name: {keys, ros_distro, first_line of serialized_metadata}}}.
+"metadata": {record name: {keys, ros_distro, first_line of serialized_metadata, and for
+the gearnoise/parameters record its values}}}.
 Any decoding error raises, so the test fails with the Python traceback.
 """
 
@@ -42,6 +43,8 @@ def main(paths):
                     "ros_distro": record.metadata.get("ros_distro"),
                     "first_line": record.metadata.get("serialized_metadata", "").split("\n")[0],
                 }
+                if record.name == "gearnoise/parameters":
+                    metadata[record.name]["values"] = dict(record.metadata)
             for schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
                 assert schema.encoding == "ros2msg", schema.encoding
                 assert channel.message_encoding == "cdr", channel.message_encoding

@@ -1,0 +1,70 @@
+//! The parameter set a session ran with, kept in its bag, so that a replay runs
+//! the recorded model without being told its configuration again.
+//!
+//! Format, version 1: one MCAP metadata record named [`PARAMETERS_RECORD`] at
+//! the start of every file of the bag, with the key `format_version` = `1` and
+//! one key per registered parameter, whose value is written in the YAML flow
+//! syntax that `--set` takes (so `name=value` applies it).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::config::ParamSet;
+use crate::error::{Error, Result};
+use crate::recording::{BagReader, ReadOptions};
+
+/// Name of the MCAP metadata record holding the parameters.
+pub const PARAMETERS_RECORD: &str = "gearnoise/parameters";
+/// The version of the record's format this build writes and reads.
+pub const PARAMETERS_FORMAT_VERSION: &str = "1";
+const VERSION_KEY: &str = "format_version";
+
+/// The metadata record of `params` (name, key → value).
+pub fn parameters_record(params: &ParamSet) -> (String, BTreeMap<String, String>) {
+    let mut record: BTreeMap<String, String> = params
+        .iter()
+        .map(|(name, value)| (name.to_string(), value.to_yaml_flow()))
+        .collect();
+    record.insert(VERSION_KEY.into(), PARAMETERS_FORMAT_VERSION.into());
+    (PARAMETERS_RECORD.to_string(), record)
+}
+
+/// Apply the parameters recorded in `reader`'s bag (opened from `input`) over
+/// `params`; false when the bag holds none (recorded elsewhere, or before the
+/// record existed). A record of another format version, an unknown parameter
+/// or a value out of range is an error naming the bag and the parameter.
+pub fn apply_recorded(params: &mut ParamSet, reader: &BagReader, input: &Path) -> Result<bool> {
+    let Some(record) = reader.metadata_record(PARAMETERS_RECORD) else {
+        return Ok(false);
+    };
+    let fail = |reason: String| {
+        Error::recording(
+            input,
+            None,
+            format!(
+                "recorded parameters ({PARAMETERS_RECORD}): {reason}; \
+                 --no-recorded-parameters starts from the preset instead"
+            ),
+        )
+    };
+    match record.get(VERSION_KEY).map(String::as_str) {
+        Some(PARAMETERS_FORMAT_VERSION) => {}
+        other => {
+            return Err(fail(format!(
+                "{VERSION_KEY} {other:?}, accepted: {PARAMETERS_FORMAT_VERSION:?}"
+            )))
+        }
+    }
+    for (name, value) in record.iter().filter(|(k, _)| *k != VERSION_KEY) {
+        params
+            .apply_set(&format!("{name}={value}"))
+            .map_err(|e| fail(e.to_string()))?;
+    }
+    Ok(true)
+}
+
+/// [`apply_recorded`] on the bag directory or `.mcap` file at `input`.
+pub fn apply_recorded_from(params: &mut ParamSet, input: &Path) -> Result<bool> {
+    let reader = BagReader::open_with(input, ReadOptions { tolerant: false })?;
+    apply_recorded(params, &reader, input)
+}
