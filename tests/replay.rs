@@ -11,6 +11,7 @@ use std::process::{Command, Output};
 use common::python::run_script;
 use gearnoise::recording::BagReader;
 use gearnoise::ros::{from_cdr_payload, HarmonicSpl, VibrationBlock};
+use gearnoise::session::recorded_params::PARAMETERS_RECORD;
 
 fn gearnoise(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gearnoise"))
@@ -320,6 +321,21 @@ fn run_up_fixtures_match_their_generating_commands() {
         rows(&root.join("runup_replayed")) == rows(&replayed),
         "bags/runup_replayed drifted: run bash bags/regenerate.sh"
     );
+    // And the parameters they record (a new parameter changes the record).
+    let parameters = |bag: &Path| {
+        BagReader::open(bag)
+            .unwrap()
+            .metadata_record(PARAMETERS_RECORD)
+            .cloned()
+    };
+    for (bag, fresh) in [("runup", &inputs), ("runup_replayed", &replayed)] {
+        let committed = parameters(&root.join(bag));
+        assert!(committed.is_some(), "bags/{bag} records no parameters");
+        assert!(
+            committed == parameters(fresh),
+            "bags/{bag}'s parameters drifted: run bash bags/regenerate.sh"
+        );
+    }
     for bag in ["runup", "runup_replayed"] {
         let size: u64 = std::fs::read_dir(root.join(bag))
             .unwrap()
