@@ -155,6 +155,32 @@ fn a_replay_runs_on_the_parameters_the_run_was_recorded_with() {
     let o = first(&rows(&over));
     assert_eq!(o.sample_rate_hz, 25_600.0);
     assert_ne!(o.accel_px, first(&recorded).accel_px);
+    // `params --bag` prints them as a parameter file: as --config over the
+    // preset, it reproduces the run too.
+    let yaml = ok(&["params", "--bag", s(&run)]);
+    assert!(yaml.contains("kx_mn_per_m: 30.0"), "{yaml}");
+    let config = tmp.path().join("recorded.yaml");
+    std::fs::write(&config, &yaml).unwrap();
+    let from_file = tmp.path().join("from_file");
+    ok(&[
+        "replay",
+        s(&run),
+        "-o",
+        s(&from_file),
+        "--no-recorded-parameters",
+        "--config",
+        s(&config),
+    ]);
+    assert_eq!(
+        rows(&from_file),
+        recorded,
+        "the printed parameter file differs"
+    );
+    // A bag made elsewhere holds none: one line, exit code 2.
+    let o = gearnoise(&["params", "--bag", "bags/compare_demo"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("holds no recorded parameters"), "{err}");
 }
 
 #[test]
