@@ -9,7 +9,7 @@ use std::path::Path;
 use gearnoise::config::ParamSet;
 use gearnoise::recording::{recover, BagReader, BagWriter, ReadOptions, TopicSpec, WriterOptions};
 use gearnoise::session::record::writer_options;
-use gearnoise::session::recorded_params::{apply_recorded_from, PARAMETERS_RECORD};
+use gearnoise::session::recorded_params::{apply_recorded_from, recorded_node, PARAMETERS_RECORD};
 
 /// A bag at `dir` with one topic, `messages` messages of 500 bytes 0.1 s apart
 /// in uncompressed chunks closed every 0.5 s, and the given writer options.
@@ -57,10 +57,13 @@ fn the_recorded_set_reads_back_exactly_from_the_summary_and_after_a_crash() {
     let tmp = tempfile::tempdir().unwrap();
     let recorded = unusual();
     let bag = tmp.path().join("bag");
-    write_bag(&bag, writer_options(&recorded), 30);
+    write_bag(&bag, writer_options(&recorded, Some("/rig/gearnoise")), 30);
     let mut p = ParamSet::nasa_glenn();
     assert!(apply_recorded_from(&mut p, &bag).unwrap());
     assert_eq!(p, recorded);
+    // The live node's name rides along (it is no parameter).
+    let reader = BagReader::open(&bag).unwrap();
+    assert_eq!(recorded_node(&reader).as_deref(), Some("/rig/gearnoise"));
     // The record is the first thing after the header: cut the file mid-way
     // (no summary, no footer) and it is still there, and `recover` keeps it.
     let file = bag.join("bag_0.mcap");

@@ -4,6 +4,7 @@
 
 use gearnoise::config::ParamSet;
 use gearnoise::ros::{Header, JointState, ShaftState, SurfaceProfile, Time};
+use gearnoise::session::parameter_events::live_changes;
 use gearnoise::session::{Emitted, Input, Output, Received, Session};
 
 const T0: u64 = 1_800_000_000_123_456_789;
@@ -285,4 +286,63 @@ fn an_input_takes_effect_inside_the_block_it_arrives_in() {
     let want = 28.0 / 60.0 * (4000.0 * 0.005 + 4500.0 * 0.005);
     assert!((advance - want).abs() < 1e-9, "{advance} vs {want}");
     assert_eq!(blocks[2].1.speed_rpm, 4500.0);
+}
+
+/// An event of node `node` at `t_ns` setting `node.max_speed_rpm`.
+fn max_speed_event(t_ns: u64, node: &str, rpm: f64) -> Received {
+    let mut old = ParamSet::nasa_glenn();
+    old.apply_set("node.max_speed_rpm=1").unwrap();
+    let mut new = ParamSet::nasa_glenn();
+    new.apply_set("node.max_speed_rpm=2").unwrap();
+    let mut event = live_changes(node, Time::from_nanos(t_ns as i64), &old, &new).unwrap();
+    assert_eq!(event.changed_parameters.len(), 1);
+    // (Set directly, so that a value out of range can be sent too.)
+    event.changed_parameters[0].value.double_value = rpm;
+    Received {
+        receive_ns: t_ns,
+        input: Input::Parameters(event),
+    }
+}
+
+#[test]
+fn a_live_limit_change_applies_from_its_receive_time_and_only_for_this_node() {
+    let p = ParamSet::nasa_glenn();
+    // The ramp 3000 → 3400 rpm; at 200 ms the speed limit drops to 3100 rpm.
+    let run_with = |node: Option<&str>, event_node: &str, rpm: f64| {
+        let mut inputs = ramp_inputs();
+        inputs.insert(200, max_speed_event(T0 + 200 * MS - 1, event_node, rpm));
+        let mut s = Session::new(&p).unwrap();
+        s.set_node_name(node.map(str::to_string));
+        let ticks: Vec<u64> = inputs.iter().map(|r| r.receive_ns - 1).collect();
+        let out = run(&mut s, &inputs, &ticks, T0 + 400 * MS);
+        (out, s.health().rejected, s.take_rejections())
+    };
+    let (plain, none, _) = run_with(None, "/gearnoise", 3100.0);
+    assert!(none.is_empty(), "{none:?}");
+    // This node's event: every later input above 3100 rpm is rejected (the
+    // ramp passes 3100 at 100 ms, so all 200 after the change).
+    let (limited, rejected, details) = run_with(Some("/gearnoise"), "/gearnoise", 3100.0);
+    assert_eq!(
+        rejected.get("shaft_state.speed_rpm"),
+        Some(&200),
+        "{rejected:?}"
+    );
+    assert!(details.iter().all(|r| r.receive_ns >= T0 + 200 * MS));
+    assert_ne!(plain, limited);
+    // Another node's event changes nothing.
+    let (other, rejected, _) = run_with(Some("/gearnoise"), "/someone_else", 3100.0);
+    assert!(rejected.is_empty(), "{rejected:?}");
+    assert_eq!(other, plain);
+    // A value out of range is rejected, naming the parameter, and the limit stays.
+    let (kept, rejected, details) = run_with(Some("/gearnoise"), "/gearnoise", -5.0);
+    assert_eq!(
+        rejected.get("parameter_events.node.max_speed_rpm"),
+        Some(&1),
+        "{rejected:?}"
+    );
+    assert!(
+        details[0].reason.contains("node.max_speed_rpm"),
+        "{details:?}"
+    );
+    assert_eq!(kept, plain);
 }

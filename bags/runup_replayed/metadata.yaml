@@ -139,6 +139,28 @@ rosbag2_bagfile_information:
           avoid_ros_namespace_conventions: false
       type_description_hash: ''
     message_count: 0
+  - topic_metadata:
+      name: /parameter_events
+      type: rcl_interfaces/msg/ParameterEvent
+      serialization_format: cdr
+      offered_qos_profiles: |
+        - history: 1
+          depth: 1000
+          reliability: 1
+          durability: 2
+          deadline:
+            sec: 9223372036
+            nsec: 854775807
+          lifespan:
+            sec: 9223372036
+            nsec: 854775807
+          liveliness: 1
+          liveliness_lease_duration:
+            sec: 9223372036
+            nsec: 854775807
+          avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 0
   compression_format: ''
   compression_mode: ''
   relative_file_paths:

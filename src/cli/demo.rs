@@ -89,7 +89,7 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
         std::fs::create_dir_all(parent)
             .map_err(|e| crate::Error::file("--out", parent.display().to_string(), e))?;
     }
-    let mut recorder = SessionRecorder::create(&out, &params, &TopicNames::default())?;
+    let mut recorder = SessionRecorder::create(&out, &params, &TopicNames::default(), None)?;
     if args.inputs_only {
         for r in rig_inputs(&rig) {
             recorder.input(&r)?;

@@ -101,7 +101,7 @@ pub const GEARNOISE_TYPES: [RosTypeName; 6] = [
     HARMONIC_COMPARISON,
 ];
 /// The standard types mirrored here (their definitions are in `msgs/standard/`).
-pub const STANDARD_TYPES: [RosTypeName; 15] = [
+pub const STANDARD_TYPES: [RosTypeName; 18] = [
     TIME,
     HEADER,
     JOINT_STATE,
@@ -117,6 +117,9 @@ pub const STANDARD_TYPES: [RosTypeName; 15] = [
     FLOAT64_MULTI_ARRAY,
     MULTI_ARRAY_LAYOUT,
     MULTI_ARRAY_DIMENSION,
+    super::parameter_event::PARAMETER_EVENT,
+    super::parameter_event::PARAMETER,
+    super::parameter_event::PARAMETER_VALUE,
 ];
 
 /// A message type with its ROS name.

@@ -16,6 +16,7 @@ pub mod messages;
 pub mod msg_parse;
 pub mod msg_schema;
 pub mod node;
+pub mod parameter_event;
 pub mod value;
 
 pub use cdr::{from_cdr_payload, to_cdr_payload, CDR_BE_HEADER, CDR_LE_HEADER};
@@ -28,6 +29,7 @@ pub use messages::{
     SurfaceProfile, Time, Vector3, VibrationBlock,
 };
 pub use msg_schema::{parse_msg, ros2msg_schema, MsgSet, MsgSpec};
+pub use parameter_event::{Parameter, ParameterEvent, ParameterValue};
 pub use value::{to_value, Value};
 
 use thiserror::Error;

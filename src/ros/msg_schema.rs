@@ -35,7 +35,7 @@ macro_rules! embed {
 }
 
 /// The definitions embedded in the crate: (package, type, `.msg` text).
-pub const EMBEDDED: [(&str, &str, &str); 21] = [
+pub const EMBEDDED: [(&str, &str, &str); 24] = [
     embed!("gearnoise_msgs", "ShaftState", "msg/ShaftState.msg"),
     embed!("gearnoise_msgs", "SurfaceProfile", "msg/SurfaceProfile.msg"),
     embed!("gearnoise_msgs", "VibrationBlock", "msg/VibrationBlock.msg"),
@@ -104,6 +104,21 @@ pub const EMBEDDED: [(&str, &str, &str); 21] = [
         "std_msgs",
         "MultiArrayDimension",
         "standard/std_msgs/MultiArrayDimension.msg"
+    ),
+    embed!(
+        "rcl_interfaces",
+        "ParameterEvent",
+        "standard/rcl_interfaces/ParameterEvent.msg"
+    ),
+    embed!(
+        "rcl_interfaces",
+        "Parameter",
+        "standard/rcl_interfaces/Parameter.msg"
+    ),
+    embed!(
+        "rcl_interfaces",
+        "ParameterValue",
+        "standard/rcl_interfaces/ParameterValue.msg"
     ),
 ];
 

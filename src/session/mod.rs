@@ -14,6 +14,7 @@
 //!   pairs, which a recording keeps as (log time, payload). A caller must offer
 //!   every input received up to `now` before calling [`Session::advance_to`]`(now)`.
 
+pub mod parameter_events;
 pub mod record;
 pub mod recorded_params;
 pub mod replay;
@@ -28,8 +29,8 @@ use crate::pipeline::{
 };
 use crate::ros::convert::{harmonic_spl, surface_from_profile, vibration_block};
 use crate::ros::{
-    from_cdr_payload, HarmonicSpl, JointState, RosMessage, ShaftState, SurfaceProfile, Time,
-    VibrationBlock,
+    from_cdr_payload, HarmonicSpl, JointState, ParameterEvent, RosMessage, ShaftState,
+    SurfaceProfile, Time, VibrationBlock,
 };
 
 /// Settings of a session, from the `node.*` parameters.
@@ -106,6 +107,8 @@ pub enum Input {
     Joint(JointState),
     /// A new tooth surface of one gear.
     Profile(SurfaceProfile),
+    /// Parameter changes (the live input limits) of the session's node.
+    Parameters(ParameterEvent),
 }
 
 /// The message types the session takes as inputs.
@@ -114,6 +117,7 @@ pub enum InputKind {
     Shaft,
     Joint,
     Profile,
+    Parameters,
 }
 
 impl InputKind {
@@ -125,6 +129,7 @@ impl InputKind {
             (ShaftState::TYPE, InputKind::Shaft),
             (JointState::TYPE, InputKind::Joint),
             (SurfaceProfile::TYPE, InputKind::Profile),
+            (ParameterEvent::TYPE, InputKind::Parameters),
         ]
         .into_iter()
         .find(|(t, _)| t.short_name() == norm)
@@ -137,6 +142,7 @@ impl InputKind {
             InputKind::Shaft => Input::Shaft(from_cdr_payload(payload)?),
             InputKind::Joint => Input::Joint(from_cdr_payload(payload)?),
             InputKind::Profile => Input::Profile(from_cdr_payload(payload)?),
+            InputKind::Parameters => Input::Parameters(from_cdr_payload(payload)?),
         })
     }
 }
@@ -148,6 +154,7 @@ impl Input {
             Input::Shaft(_) => "shaft_state",
             Input::Joint(_) => "joint_states",
             Input::Profile(_) => "surface_profile",
+            Input::Parameters(_) => "parameter_events",
         }
     }
 
@@ -157,6 +164,7 @@ impl Input {
             Input::Shaft(m) => m.header.stamp,
             Input::Joint(m) => m.header.stamp,
             Input::Profile(m) => m.header.stamp,
+            Input::Parameters(m) => m.stamp,
         }
     }
 }
@@ -227,6 +235,8 @@ pub struct Session {
     next_report_ns: u64,
     rejections: Vec<Rejected>,
     health: Health,
+    /// The node whose parameter events apply (fully qualified; None: none do).
+    node_name: Option<String>,
 }
 
 /// ns → s since `epoch`.
@@ -258,6 +268,7 @@ impl Session {
                 input_age_s: f64::INFINITY,
                 ..Health::default()
             },
+            node_name: None,
         })
     }
 
@@ -431,6 +442,7 @@ impl Session {
                 self.pipeline.set_surface(surface);
                 return Ok(());
             }
+            Input::Parameters(event) => return self.apply_parameter_event(event),
             Input::Shaft(m) => (m.speed_rpm, m.torque_nm, ("speed_rpm", "torque_nm")),
             Input::Joint(m) => {
                 let Some(i) = m.name.iter().position(|n| *n == self.settings.joint_name) else {

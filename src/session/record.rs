@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::recording::{BagSummary, BagWriter, Split, TopicId, TopicSpec, WriterOptions};
 use crate::ros::{
     ros2msg_schema, to_cdr_payload, Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl,
-    JointState, RosMessage, ShaftState, SurfaceProfile, Time, VibrationBlock,
+    JointState, ParameterEvent, RosMessage, ShaftState, SurfaceProfile, Time, VibrationBlock,
 };
 
 /// The bag of one session: every input as received (log time = receive time)
@@ -26,14 +26,16 @@ pub struct SessionRecorder {
     vibration: TopicId,
     harmonics: TopicId,
     diagnostics: TopicId,
+    parameter_events: TopicId,
     comparison: Option<TopicId>,
     measured: Option<TopicId>,
     clock: Option<TopicId>,
 }
 
 /// The writer options the `record.*` parameters describe, with the whole
-/// parameter set as a metadata record ([`super::recorded_params`]).
-pub fn writer_options(params: &ParamSet) -> WriterOptions {
+/// parameter set (and the live node's name) as a metadata record
+/// ([`super::recorded_params`]).
+pub fn writer_options(params: &ParamSet, node: Option<&str>) -> WriterOptions {
     let positive = |name: &str| Some(params.f64(name)).filter(|v| *v > 0.0);
     WriterOptions {
         compress: params.word("record.compression") == "zstd",
@@ -42,7 +44,7 @@ pub fn writer_options(params: &ParamSet) -> WriterOptions {
             max_bytes: positive("record.split_size_mb").map(|mb| (mb * 1e6) as u64),
             max_duration: positive("record.split_duration_s").map(Duration::from_secs_f64),
         },
-        metadata_records: vec![parameters_record(params)],
+        metadata_records: vec![parameters_record(params, node)],
         ..WriterOptions::default()
     }
 }
@@ -68,9 +70,15 @@ fn stamp_ns(t: Time) -> u64 {
 }
 
 impl SessionRecorder {
-    /// Start a bag in `dir` (which must not exist yet) with the `record.*` options.
-    pub fn create(dir: &Path, params: &ParamSet, names: &TopicNames) -> Result<Self> {
-        let mut writer = BagWriter::create(dir, writer_options(params))?;
+    /// Start a bag in `dir` (which must not exist yet) with the `record.*`
+    /// options, for the live node `node` (fully qualified) if any.
+    pub fn create(
+        dir: &Path,
+        params: &ParamSet,
+        names: &TopicNames,
+        node: Option<&str>,
+    ) -> Result<Self> {
+        let mut writer = BagWriter::create(dir, writer_options(params, node))?;
         let mut add = |s: Result<TopicSpec>| s.and_then(|s| writer.add_topic(&s));
         let shaft_state = add(spec::<ShaftState>(
             &names.shaft_state,
@@ -96,6 +104,10 @@ impl SessionRecorder {
             &names.diagnostics,
             topics::diagnostics_qos(),
         ))?;
+        let parameter_events = add(spec::<ParameterEvent>(
+            &names.parameter_events,
+            topics::parameter_events_qos(),
+        ))?;
         Ok(SessionRecorder {
             writer,
             shaft_state,
@@ -104,6 +116,7 @@ impl SessionRecorder {
             vibration,
             harmonics,
             diagnostics,
+            parameter_events,
             comparison: None,
             measured: None,
             clock: None,
@@ -188,6 +201,7 @@ impl SessionRecorder {
             Input::Shaft(m) => self.put(self.shaft_state, r.receive_ns, stamp, m),
             Input::Joint(m) => self.put(self.joint_states, r.receive_ns, stamp, m),
             Input::Profile(m) => self.put(self.surface_profile, r.receive_ns, stamp, m),
+            Input::Parameters(m) => self.put(self.parameter_events, r.receive_ns, stamp, m),
         }
     }
 

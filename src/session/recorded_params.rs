@@ -2,9 +2,11 @@
 //! the recorded model without being told its configuration again.
 //!
 //! Format, version 1: one MCAP metadata record named [`PARAMETERS_RECORD`] at
-//! the start of every file of the bag, with the key `format_version` = `1` and
-//! one key per registered parameter, whose value is written in the YAML flow
-//! syntax that `--set` takes (so `name=value` applies it).
+//! the start of every file of the bag, with the key `format_version` = `1`,
+//! the key `node` = the recording node's fully qualified name (live runs
+//! only: the node whose `/parameter_events` replay applies), and one key per
+//! registered parameter, whose value is written in the YAML flow syntax that
+//! `--set` takes (so `name=value` applies it).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -18,15 +20,31 @@ pub const PARAMETERS_RECORD: &str = "gearnoise/parameters";
 /// The version of the record's format this build writes and reads.
 pub const PARAMETERS_FORMAT_VERSION: &str = "1";
 const VERSION_KEY: &str = "format_version";
+const NODE_KEY: &str = "node";
 
-/// The metadata record of `params` (name, key → value).
-pub fn parameters_record(params: &ParamSet) -> (String, BTreeMap<String, String>) {
+/// The metadata record of `params` (name, key → value), made by the node
+/// `node` (fully qualified) if a live one.
+pub fn parameters_record(
+    params: &ParamSet,
+    node: Option<&str>,
+) -> (String, BTreeMap<String, String>) {
     let mut record: BTreeMap<String, String> = params
         .iter()
         .map(|(name, value)| (name.to_string(), value.to_yaml_flow()))
         .collect();
     record.insert(VERSION_KEY.into(), PARAMETERS_FORMAT_VERSION.into());
+    if let Some(node) = node {
+        record.insert(NODE_KEY.into(), node.into());
+    }
     (PARAMETERS_RECORD.to_string(), record)
+}
+
+/// The fully qualified name of the node that recorded `reader`'s bag live.
+pub fn recorded_node(reader: &BagReader) -> Option<String> {
+    reader
+        .metadata_record(PARAMETERS_RECORD)?
+        .get(NODE_KEY)
+        .cloned()
 }
 
 /// Apply the parameters recorded in `reader`'s bag (opened from `input`) over
@@ -55,7 +73,10 @@ pub fn apply_recorded(params: &mut ParamSet, reader: &BagReader, input: &Path) -
             )))
         }
     }
-    for (name, value) in record.iter().filter(|(k, _)| *k != VERSION_KEY) {
+    for (name, value) in record
+        .iter()
+        .filter(|(k, _)| *k != VERSION_KEY && *k != NODE_KEY)
+    {
         params
             .apply_set(&format!("{name}={value}"))
             .map_err(|e| fail(e.to_string()))?;

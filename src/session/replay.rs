@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::record::SessionRecorder;
+use super::recorded_params::recorded_node;
 use super::topics::TopicNames;
 use super::{Emitted, InputKind, Received, Session};
 use crate::config::ParamSet;
@@ -46,6 +47,7 @@ fn names_of(reader: &BagReader) -> TopicNames {
             Some(InputKind::Shaft) => &mut names.shaft_state,
             Some(InputKind::Joint) => &mut names.joint_states,
             Some(InputKind::Profile) => &mut names.surface_profile,
+            Some(InputKind::Parameters) => &mut names.parameter_events,
             None => continue,
         };
         *slot = t.topic.clone();
@@ -139,8 +141,11 @@ pub fn replay_timed(
     if let Some(clock) = clock {
         session.time_builds_with(clock);
     }
+    // The recorded node's parameter changes apply as they did live.
+    let node = recorded_node(&reader);
+    session.set_node_name(node.clone());
     let mut recorder = out
-        .map(|dir| SessionRecorder::create(dir, params, &names))
+        .map(|dir| SessionRecorder::create(dir, params, &names, node.as_deref()))
         .transpose()?;
     let total = reader.message_count();
     let mut inputs: BTreeMap<String, u64> = BTreeMap::new();

@@ -23,6 +23,9 @@ pub struct TopicNames {
     pub diagnostics: String,
     /// `rosgraph_msgs/msg/Clock` input when `use_sim_time` is true.
     pub clock: String,
+    /// `rcl_interfaces/msg/ParameterEvent`s of the node's live parameter
+    /// changes (recorded, so that a replay applies them).
+    pub parameter_events: String,
 }
 
 impl Default for TopicNames {
@@ -36,6 +39,7 @@ impl Default for TopicNames {
             comparison: "/gearnoise/harmonic_comparison".into(),
             diagnostics: "/diagnostics".into(),
             clock: "/clock".into(),
+            parameter_events: "/parameter_events".into(),
         }
     }
 }
@@ -130,6 +134,16 @@ pub fn diagnostics_qos() -> TopicQos {
         reliable: true,
         transient_local: false,
         depth: 10,
+    }
+}
+
+/// Parameter events: reliable, volatile, 1000 deep (as ROS 2 nodes offer
+/// `/parameter_events`).
+pub fn parameter_events_qos() -> TopicQos {
+    TopicQos {
+        reliable: true,
+        transient_local: false,
+        depth: 1000,
     }
 }
 

@@ -8,7 +8,8 @@ use gearnoise::ros::{
 };
 use gearnoise::ros::{
     DiagnosticArray, DiagnosticStatus, HarmonicComparison, HarmonicLevel, HarmonicSpl, Header,
-    JointState, KeyValue, MsgSet, ShaftState, SurfaceProfile, Time, Value, VibrationBlock,
+    JointState, KeyValue, MsgSet, Parameter, ParameterEvent, ParameterValue, ShaftState,
+    SurfaceProfile, Time, Value, VibrationBlock,
 };
 
 pub fn set() -> &'static MsgSet {
@@ -276,6 +277,38 @@ pub fn accel_stamped() -> AccelStamped {
     AccelStamped {
         header: header(4),
         accel: accel(),
+    }
+}
+
+/// A double parameter value with every other field set too.
+pub fn parameter_value(value: f64) -> ParameterValue {
+    ParameterValue {
+        bool_value: true,
+        integer_value: -9,
+        string_value: "s".into(),
+        byte_array_value: vec![7, 8],
+        bool_array_value: vec![true, false],
+        integer_array_value: vec![-3],
+        double_array_value: vec![1.0, -2.5],
+        string_array_value: vec!["x".into()],
+        ..ParameterValue::of(&gearnoise::config::Value::Float(value))
+    }
+}
+
+pub fn parameter(name: &str, value: f64) -> Parameter {
+    Parameter {
+        name: name.into(),
+        value: parameter_value(value),
+    }
+}
+
+pub fn parameter_event() -> ParameterEvent {
+    ParameterEvent {
+        stamp: Time { sec: 5, nanosec: 6 },
+        node: "/gearnoise".into(),
+        new_parameters: vec![parameter("a", 1.0)],
+        changed_parameters: vec![parameter("node.max_speed_rpm", 2500.0), parameter("b", 2.0)],
+        deleted_parameters: vec![parameter("c", 0.5)],
     }
 }
 

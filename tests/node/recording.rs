@@ -258,11 +258,33 @@ fn replaying_a_node_recording_reproduces_its_outputs_exactly() {
             "4000",
         ],
     );
+    // Mid-run the speed limit drops to 3000 rpm (the ramp passes it at 1.5 s).
+    std::thread::sleep(Duration::from_millis(800));
+    let mut setter = scene.spawn(
+        "setter",
+        &["probe", "--set-param", "node.max_speed_rpm=3000.0"],
+    );
+    assert!(wait(&mut setter, 30, dir, "setter").success());
     assert!(wait(&mut publisher, 30, dir, "publisher").success());
     std::thread::sleep(Duration::from_millis(300));
     stop(&mut node, "INT", dir);
     let replayed = dir.join("replayed");
-    succeeded(&["replay", &bag_s, "-o", replayed.to_str().unwrap()]);
+    let out = succeeded(&["replay", &bag_s, "-o", replayed.to_str().unwrap()]);
+    // The change is in the bag, and the replay applied it when the node did.
+    let events = BagReader::open(&bag)
+        .unwrap()
+        .messages()
+        .filter(|m| m.as_ref().unwrap().topic.topic == "/parameter_events")
+        .count();
+    assert_eq!(events, 1);
+    // The Python readers decode it too (the rcl_interfaces schema included).
+    let mut counts = std::collections::BTreeMap::new();
+    for m in BagReader::open(&bag).unwrap().messages() {
+        *counts.entry(m.unwrap().topic.topic.clone()).or_insert(0) += 1;
+    }
+    independent_readers_agree(&bag, &counts, "live bag with a parameter event");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("rejected shaft_state.speed_rpm: "), "{text}");
     let first_block: VibrationBlock = from_cdr_payload(
         &BagReader::open(&bag)
             .unwrap()

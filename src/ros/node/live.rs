@@ -23,6 +23,7 @@ use crate::ros::{
     Clock, HarmonicComparison, HarmonicSpl, JointState, ShaftState, SurfaceProfile, Time,
     VibrationBlock,
 };
+use crate::session::parameter_events::live_changes;
 use crate::session::record::SessionRecorder;
 use crate::session::topics::{self as qos, TopicNames};
 use crate::session::{Emitted, Input, Output, Received, Session, SessionSettings};
@@ -58,6 +59,7 @@ pub fn resolved_names(ros: &RosArgs) -> TopicNames {
         comparison: ros.resolve_topic(&d.comparison),
         diagnostics: ros.resolve_topic(&d.diagnostics),
         clock: ros.resolve_topic(&d.clock),
+        parameter_events: ros.resolve_topic(&d.parameter_events),
     }
 }
 
@@ -91,25 +93,6 @@ pub fn run(
     let names = resolved_names(ros);
     let sim_time = params.flag("use_sim_time");
     let compare = CompareConfig::from_params(&params)?;
-    let record_dir = params.word("record.dir").to_string();
-    let mut recorder = if record_dir.is_empty() {
-        None
-    } else {
-        Some(SessionRecorder::create(
-            std::path::Path::new(&record_dir),
-            &params,
-            &names,
-        )?)
-    };
-    if let Some(rec) = recorder.as_mut().filter(|_| sim_time) {
-        rec.add_clock(&names.clock)?;
-    }
-    if let (Some(rec), Some(c)) = (recorder.as_mut(), &compare) {
-        rec.add_comparison(&names.comparison)?;
-        rec.add_measured(&ros.resolve_topic(&c.topic), &c.type_name)?;
-    }
-
-    let context = env.context()?;
     let name = ros
         .node_name
         .clone()
@@ -121,6 +104,28 @@ pub fn run(
             format!("a ROS 2 node name ({e:?})"),
         )
     })?;
+    let fqn = node_name.fully_qualified_name();
+    session.set_node_name(Some(fqn.clone()));
+    let record_dir = params.word("record.dir").to_string();
+    let mut recorder = if record_dir.is_empty() {
+        None
+    } else {
+        Some(SessionRecorder::create(
+            std::path::Path::new(&record_dir),
+            &params,
+            &names,
+            Some(&fqn),
+        )?)
+    };
+    if let Some(rec) = recorder.as_mut().filter(|_| sim_time) {
+        rec.add_clock(&names.clock)?;
+    }
+    if let (Some(rec), Some(c)) = (recorder.as_mut(), &compare) {
+        rec.add_comparison(&names.comparison)?;
+        rec.add_measured(&ros.resolve_topic(&c.topic), &c.type_name)?;
+    }
+
+    let context = env.context()?;
     let (changes_tx, changes_rx) = mpsc::channel::<ParamSet>();
     let mut node = context
         .new_node(node_name, node_options(&params, changes_tx))
@@ -196,6 +201,7 @@ pub fn run(
     let mut model_at_period_start: Option<u64> = None;
     let mut sim_now: Option<u64> = None;
     let mut held: Vec<Input> = Vec::new();
+    let mut live_params = params.clone();
     let mut logged = 0u64;
     let mut result: Result<()> = Ok(());
 
@@ -254,10 +260,24 @@ pub fn run(
                 live.measured(m.map(|(payload, _)| payload), now);
             });
         }
+        // An accepted change of a live parameter is an input like the others:
+        // applied in receive order, and recorded, so that a replay applies it
+        // at the same instant.
         for next in changes_rx.try_iter() {
-            if let Ok(s) = SessionSettings::from_params(&next) {
-                session.set_input_limits(s.pipeline.limits);
+            let stamp = Time::from_nanos(now as i64);
+            if let Some(event) = live_changes(&fqn, stamp, &live_params, &next) {
+                let r = Received {
+                    receive_ns: now,
+                    input: Input::Parameters(event),
+                };
+                if let Some(rec) = recorder.as_mut() {
+                    if let Err(e) = rec.input(&r) {
+                        result = Err(e);
+                    }
+                }
+                session.receive(r);
             }
+            live_params = next;
         }
 
         let before = session.health();

@@ -11,11 +11,7 @@ use ros2_client::{NodeOptions, ParameterValue};
 use crate::config::{ParamSet, Value};
 
 /// Parameters that may change while the node runs (they only bound accepted inputs).
-pub const LIVE: [&str; 3] = [
-    "node.max_speed_rpm",
-    "node.min_torque_nm",
-    "node.max_torque_nm",
-];
+pub use crate::session::parameter_events::LIVE_PARAMETERS as LIVE;
 
 /// A parameter value as a ROS 2 parameter value.
 pub fn to_ros(v: &Value) -> ParameterValue {

@@ -85,7 +85,9 @@ pub fn play(
             Some(InputKind::Profile) => {
                 Pub::Profile(publisher(&mut node, &t.topic, qos::surface_profile_qos())?)
             }
-            None => continue,
+            // The recorded node's own parameter changes: not republished (a
+            // node under playback has its own parameters).
+            Some(InputKind::Parameters) | None => continue,
         };
         pubs.insert(t.topic.clone(), p);
     }

@@ -1,0 +1,4 @@
+# A parameter's name and value.
+
+string name
+ParameterValue value
