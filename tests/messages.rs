@@ -391,3 +391,22 @@ fn package_xml_and_cmakelists_declare_the_interface_package() {
         }
     }
 }
+
+#[test]
+fn parameter_values_carry_every_kind_of_gearnoise_value_in_set_syntax() {
+    use gearnoise::config::Value as P;
+    for v in [
+        P::Bool(true),
+        P::Int(-31),
+        P::Float(30.000000000000004),
+        P::Word("shaft: 1 #a".into()),
+        P::FloatList(vec![0.1, 1e-7]),
+        P::WordList(vec!["stiffness".into(), "friction".into()]),
+    ] {
+        let flow = gearnoise::ros::ParameterValue::of(&v).to_flow().unwrap();
+        assert_eq!(flow, v.to_yaml_flow(), "{v:?}");
+    }
+    let unset = gearnoise::ros::ParameterValue::default();
+    let err = unset.to_flow().unwrap_err();
+    assert!(err.contains("parameter type 0"), "{err}");
+}

@@ -60,6 +60,7 @@ impl ParameterValue {
     pub const INTEGER: u8 = 2;
     pub const DOUBLE: u8 = 3;
     pub const STRING: u8 = 4;
+    pub const INTEGER_ARRAY: u8 = 7;
     pub const DOUBLE_ARRAY: u8 = 8;
     pub const STRING_ARRAY: u8 = 9;
 
@@ -85,7 +86,7 @@ impl ParameterValue {
             Self::INTEGER => self.integer_value.to_string(),
             Self::DOUBLE => Value::Float(self.double_value).to_yaml_flow(),
             Self::STRING => Value::Word(self.string_value.clone()).to_yaml_flow(),
-            7 => list(
+            Self::INTEGER_ARRAY => list(
                 self.integer_array_value
                     .iter()
                     .map(i64::to_string)
@@ -98,7 +99,12 @@ impl ParameterValue {
                     .map(|s| Value::Word(s.clone()).to_yaml_flow())
                     .collect(),
             ),
-            other => return Err(format!("parameter type {other}, accepted: 1–4, 7–9")),
+            other => {
+                return Err(format!(
+                    "parameter type {other}: accepted 1–4 (bool, integer, double, string) \
+                     and 7–9 (integer, double and string arrays)"
+                ))
+            }
         })
     }
 }
