@@ -100,6 +100,14 @@ impl Error {
 }
 
 impl Error {
+    /// The parameter an [`Error::InvalidParameter`] names.
+    pub fn parameter_name(&self) -> Option<&str> {
+        match self {
+            Error::InvalidParameter { name, .. } => Some(name),
+            _ => None,
+        }
+    }
+
     /// Shorthand for [`Error::Dds`] from anything printable.
     pub fn dds(what: &str, e: impl std::fmt::Debug) -> Self {
         Error::Dds(format!("{what}: {e:?}").replace('\n', " "))

@@ -60,6 +60,8 @@ impl ParameterValue {
     pub const INTEGER: u8 = 2;
     pub const DOUBLE: u8 = 3;
     pub const STRING: u8 = 4;
+    pub const BYTE_ARRAY: u8 = 5;
+    pub const BOOL_ARRAY: u8 = 6;
     pub const INTEGER_ARRAY: u8 = 7;
     pub const DOUBLE_ARRAY: u8 = 8;
     pub const STRING_ARRAY: u8 = 9;
@@ -106,6 +108,29 @@ impl ParameterValue {
                 ))
             }
         })
+    }
+}
+
+/// The ros2-client form (what the node's parameter services receive).
+impl From<&ros2_client::ParameterValue> for ParameterValue {
+    fn from(v: &ros2_client::ParameterValue) -> Self {
+        use ros2_client::ParameterValue as R;
+        let mut p = ParameterValue::default();
+        match v {
+            R::NotSet => {}
+            R::Boolean(b) => (p.kind, p.bool_value) = (Self::BOOL, *b),
+            R::Integer(i) => (p.kind, p.integer_value) = (Self::INTEGER, *i),
+            R::Double(f) => (p.kind, p.double_value) = (Self::DOUBLE, *f),
+            R::String(s) => (p.kind, p.string_value) = (Self::STRING, s.clone()),
+            R::ByteArray(l) => (p.kind, p.byte_array_value) = (Self::BYTE_ARRAY, l.clone()),
+            R::BooleanArray(l) => (p.kind, p.bool_array_value) = (Self::BOOL_ARRAY, l.clone()),
+            R::IntegerArray(l) => {
+                (p.kind, p.integer_array_value) = (Self::INTEGER_ARRAY, l.clone())
+            }
+            R::DoubleArray(l) => (p.kind, p.double_array_value) = (Self::DOUBLE_ARRAY, l.clone()),
+            R::StringArray(l) => (p.kind, p.string_array_value) = (Self::STRING_ARRAY, l.clone()),
+        }
+        p
     }
 }
 

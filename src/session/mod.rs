@@ -433,10 +433,7 @@ impl Session {
         let (speed_rpm, torque_nm, names) = match &r.input {
             Input::Profile(p) => {
                 let surface = surface_from_profile(&self.params, p).map_err(|e| {
-                    let field = match &e {
-                        Error::InvalidParameter { name, .. } => name.clone(),
-                        _ => "profile".into(),
-                    };
+                    let field = e.parameter_name().unwrap_or("profile").to_string();
                     (field, e.to_string())
                 })?;
                 self.pipeline.set_surface(surface);

@@ -71,10 +71,7 @@ impl Session {
                 .map_err(|e| (p.name.clone(), e.to_string()))?;
         }
         let settings = SessionSettings::from_params(&trial).map_err(|e| {
-            let field = match &e {
-                crate::error::Error::InvalidParameter { name, .. } => name.clone(),
-                _ => "parameters".into(),
-            };
+            let field = e.parameter_name().unwrap_or("parameters").to_string();
             (field, e.to_string())
         })?;
         self.set_input_limits(settings.pipeline.limits);

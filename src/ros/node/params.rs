@@ -25,19 +25,10 @@ pub fn to_ros(v: &Value) -> ParameterValue {
     }
 }
 
-/// A ROS 2 parameter value in the YAML flow syntax `--set` takes.
+/// A ROS 2 parameter value in the YAML flow syntax `--set` takes (the same
+/// rule a recorded parameter event is applied with).
 pub fn to_flow(v: &ParameterValue) -> Result<String, String> {
-    let list = |items: Vec<String>| format!("[{}]", items.join(", "));
-    Ok(match v {
-        ParameterValue::Boolean(b) => b.to_string(),
-        ParameterValue::Integer(i) => i.to_string(),
-        ParameterValue::Double(f) => format!("{f:?}"),
-        ParameterValue::String(s) => Value::Word(s.clone()).to_yaml_flow(),
-        ParameterValue::DoubleArray(l) => list(l.iter().map(|f| format!("{f:?}")).collect()),
-        ParameterValue::IntegerArray(l) => list(l.iter().map(|i| i.to_string()).collect()),
-        ParameterValue::StringArray(l) => list(l.clone()),
-        other => return Err(format!("unsupported parameter type {other:?}")),
-    })
+    crate::ros::ParameterValue::from(v).to_flow()
 }
 
 /// `params` with `name` set to `value`, or why that is not accepted.
