@@ -1,7 +1,7 @@
 //! gearnoise: a virtual sensor for spur-gear structure-borne noise.
 //!
-//! The physics follows `shared/MODEL.md` (section numbers are cited in the
-//! docs of each item). The model is pure: explicit state and parameters in,
+//! The physics is described in `docs/model.md` (section numbers are cited in
+//! the docs of each item). The model is pure: explicit state and parameters in,
 //! results out; no I/O, clocks or globals inside `gear`, `excitation` and
 //! `acoustics`.
 #![forbid(unsafe_code)]
