@@ -7,8 +7,10 @@ use clap::Args;
 
 use super::RecordedConfigArgs;
 use crate::compare::{
-    self, plots::write_plots, unit_scale, CompareError, CompareOptions, OrderSettings, Request,
-    Sampling, Scaling, SegmentBins, StreamSpec,
+    self, check_option, plots::write_plots, unit_scale, CompareError, CompareOptions,
+    OrderSettings, Request, Sampling, Scaling, SegmentBins, StreamSpec, MAX_DELAY_RANGE_S,
+    SAMPLE_RATE_RANGE_HZ, SENSITIVITY_RANGE, SPEED_BIN_RANGE_RPM, SPEED_VARIATION_RANGE,
+    TACHO_PULSES_RANGE, TORQUE_BIN_RANGE_NM,
 };
 
 #[derive(Debug, Args)]
@@ -84,26 +86,6 @@ pub struct CompareArgs {
     plots: Option<PathBuf>,
 }
 
-fn positive(name: &str, v: f64) -> Result<f64, CompareError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(CompareError::Option(format!(
-            "{name} {v}: accepted a positive number"
-        )))
-    }
-}
-
-fn non_negative(name: &str, v: f64) -> Result<f64, CompareError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(CompareError::Option(format!(
-            "{name} {v}: accepted a number ≥ 0 (0: no alignment)"
-        )))
-    }
-}
-
 /// A count in [1, `max`] (the bounds of the node's `analysis.harmonics` and
 /// `node.order_revolutions`).
 fn count(name: &str, v: i64, max: i64) -> Result<usize, CompareError> {
@@ -152,15 +134,21 @@ fn options(args: &CompareArgs) -> crate::Result<CompareOptions> {
         ("--tacho-sample-rate", args.tacho_sample_rate),
     ] {
         if let Some(r) = rate {
-            positive(name, r)?;
+            check_option(name, r, SAMPLE_RATE_RANGE_HZ, "Hz")?;
         }
     }
-    let scale = unit_scale(&args.unit)? / positive("--sensitivity", args.sensitivity)?;
+    let scale = unit_scale(&args.unit)?
+        / check_option("--sensitivity", args.sensitivity, SENSITIVITY_RANGE, "")?;
     let order = OrderSettings {
         teeth: params.int("gear.pinion.teeth") as u32,
         revolutions: count("--revolutions", args.revolutions, 1000)?,
         harmonics: count("--harmonics", args.harmonics, 200)?,
-        max_speed_variation: positive("--max-speed-variation", args.max_speed_variation)?,
+        max_speed_variation: check_option(
+            "--max-speed-variation",
+            args.max_speed_variation,
+            SPEED_VARIATION_RANGE,
+            "",
+        )?,
     };
     Ok(CompareOptions {
         measured: request(&args.measured, scale, args.sample_rate)?,
@@ -181,15 +169,20 @@ fn options(args: &CompareArgs) -> crate::Result<CompareOptions> {
         )?,
         tacho_pulses_per_rev: args
             .tacho_pulses
-            .map(|n| positive("--tacho-pulses", n))
+            .map(|n| check_option("--tacho-pulses", n, TACHO_PULSES_RANGE, ""))
             .transpose()?,
         torque: torque.map(|t| request(&t, 1.0, None)).transpose()?,
         order,
         bins: SegmentBins {
-            speed_rpm: positive("--speed-bin", args.speed_bin)?,
-            torque_nm: positive("--torque-bin", args.torque_bin)?,
+            speed_rpm: check_option("--speed-bin", args.speed_bin, SPEED_BIN_RANGE_RPM, "rpm")?,
+            torque_nm: check_option("--torque-bin", args.torque_bin, TORQUE_BIN_RANGE_NM, "N·m")?,
         },
-        max_delay_s: non_negative("--max-delay", args.max_delay)?,
+        max_delay_s: check_option(
+            "--max-delay",
+            args.max_delay,
+            MAX_DELAY_RANGE_S,
+            "s (0: no alignment)",
+        )?,
         replay: args.replay.is_some().then_some(params),
     })
 }

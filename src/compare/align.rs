@@ -25,6 +25,10 @@ pub struct Alignment {
 
 /// At most this many samples of the predicted stream are correlated.
 pub const MAX_CORRELATED: usize = 1 << 19;
+/// At most this many lags (samples of the predicted stream) are searched
+/// each way: bounds the FFT to a few 10⁶ points whatever `--max-delay` and
+/// the rate.
+pub const MAX_LAG: usize = 1 << 20;
 
 /// The first and last time of each signal as text, for errors.
 fn span(s: &Signal) -> String {
@@ -41,11 +45,21 @@ pub fn estimate_delay(
     max_delay_s: f64,
 ) -> Result<Alignment, CompareError> {
     let fs = predicted.fs;
-    let lag_max = (max_delay_s * fs).ceil() as usize;
+    let lags = (max_delay_s * fs).ceil();
+    if !(0.0..=MAX_LAG as f64).contains(&lags) {
+        return Err(CompareError::Option(format!(
+            "--max-delay {} s is {} samples at {} Hz; accepted at most {MAX_LAG} samples ({:.3} s at this rate)",
+            super::short_number(max_delay_s),
+            super::short_number(lags),
+            super::short_number(fs),
+            MAX_LAG as f64 / fs
+        )));
+    }
+    let lag_max = lags as usize;
     let start = measured.t0.max(predicted.t0);
     let end = measured.end().min(predicted.end());
     let overlap = ((end - start) * fs).floor();
-    if overlap < (2 * lag_max + 64) as f64 {
+    if !(overlap >= (2 * lag_max + 64) as f64) {
         return Err(CompareError::Overlap(format!(
             "{} and {} overlap by {:.3} s; accepted more than {:.3} s (twice --max-delay plus 64 samples)",
             span(measured),

@@ -100,6 +100,56 @@ pub fn unit_scale(word: &str) -> Result<f64, CompareError> {
     })
 }
 
+/// Accepted sample rates of every stream, Hz (`--sample-rate`, the other
+/// rate options and a block's `sample_rate_hz` field).
+pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (1.0, 1e7);
+/// Accepted `--sensitivity`, recorded units per `--unit`.
+pub const SENSITIVITY_RANGE: (f64, f64) = (1e-6, 1e6);
+/// Accepted `--max-delay`, s.
+pub const MAX_DELAY_RANGE_S: (f64, f64) = (0.0, 10.0);
+/// Accepted `--max-speed-variation`, (max − min) / mean.
+pub const SPEED_VARIATION_RANGE: (f64, f64) = (0.001, 2.0);
+/// Accepted `--speed-bin`, rpm.
+pub const SPEED_BIN_RANGE_RPM: (f64, f64) = (1.0, 1e5);
+/// Accepted `--torque-bin`, N·m.
+pub const TORQUE_BIN_RANGE_NM: (f64, f64) = (0.01, 1e6);
+/// Accepted `--tacho-pulses`, pulses per pinion revolution.
+pub const TACHO_PULSES_RANGE: (f64, f64) = (0.01, 1e5);
+
+/// A number as an error line shows it: plain when short, else in exponent
+/// form (1e308 rather than 309 digits).
+pub fn short_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e5).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// `Ok(v)` when `v` is finite and in [low, high], else an error naming the
+/// option `name`, the value and the range (in `unit`, may be empty).
+pub fn check_option(
+    name: &str,
+    v: f64,
+    (low, high): (f64, f64),
+    unit: &str,
+) -> Result<f64, CompareError> {
+    if v.is_finite() && (low..=high).contains(&v) {
+        return Ok(v);
+    }
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    Err(CompareError::Option(format!(
+        "{name} {}: accepted a number in [{}, {}]{unit}",
+        short_number(v),
+        short_number(low),
+        short_number(high)
+    )))
+}
+
 /// Where the predicted stream comes from by default.
 pub const DEFAULT_PREDICTED: &str = "/gearnoise/vibration:accel_px";
 /// The ShaftState field giving the speed, rpm, and the torque, N·m.

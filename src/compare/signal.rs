@@ -252,13 +252,19 @@ impl FieldReader {
             Shape::Array => {
                 let rate_slot = if self.has_stamp { 3 } else { 1 };
                 let own = self.has_rate.then(|| self.scratch[rate_slot][0]);
+                let (low, high) = super::SAMPLE_RATE_RANGE_HZ;
                 match self.sample_rate_hz.or(own) {
-                    Some(r) if r.is_finite() && r > 0.0 => Some(r),
+                    Some(r) if (low..=high).contains(&r) => Some(r),
                     r => {
+                        let r = r.map_or("none".into(), super::short_number);
                         return Err(field_error(
                             &self.spec,
-                            format!("block sample rate {r:?} Hz; accepted a positive rate"),
-                        ))
+                            format!(
+                                "block {RATE_FIELD} {r} Hz; accepted a number in [{}, {}] Hz",
+                                super::short_number(low),
+                                super::short_number(high)
+                            ),
+                        ));
                     }
                 }
             }
@@ -426,11 +432,20 @@ impl RawStream {
         let t0 = pieces.first().map_or(0.0, |p| p.0);
         let last = pieces.last().map_or(0.0, |p| p.0);
         let tail = pieces.last().map_or(0, |p| p.3);
-        let len = ((last - t0) * fs).round() as usize + tail.max(1);
+        let span = ((last - t0) * fs).round();
+        let len = if span < (1u64 << 31) as f64 {
+            span as usize + tail.max(1)
+        } else {
+            usize::MAX
+        };
         if len > 1 << 31 {
             return Err(CompareError::Signal {
                 stream: self.name.clone(),
-                reason: format!("{len} samples at {fs} Hz is too long"),
+                reason: format!(
+                    "{} samples at {} Hz; accepted at most 2^31 samples",
+                    super::short_number(span + tail as f64),
+                    super::short_number(fs)
+                ),
             });
         }
         let mut samples = vec![f64::NAN; len];

@@ -210,3 +210,58 @@ fn unsteady_speed_and_non_overlapping_streams_are_named() {
         &["do not overlap", "/rig/accel:accel_px covers 30.000"],
     );
 }
+
+/// Every numeric option has a range: values outside it (issue 13: 1e308 and
+/// 1e20 Hz, a 1e15 s delay search, a 1e-300 sensitivity) are one-line
+/// errors naming the option and the range, never a panic or a report of nulls.
+#[test]
+fn numeric_options_outside_their_range_are_named() {
+    let c = |extra: &[&str], mentions: &[&str]| {
+        let mut args = vec![
+            "compare",
+            "bags/compare_demo",
+            "--measured",
+            "/rig/accel_pinion:data",
+            "--unit",
+            "g",
+        ];
+        args.extend(extra);
+        rejected(&args, mentions);
+    };
+    for rate in ["1e308", "1e20", "0.5", "-1", "nan"] {
+        c(
+            &["--sample-rate", rate],
+            &["--sample-rate", "accepted a number in [1, 1e7] Hz"],
+        );
+    }
+    c(&["--sample-rate", "1e308"], &["--sample-rate 1e308:"]);
+    let rated = |extra: &[&str], mentions: &[&str]| {
+        let mut args = vec!["--sample-rate", "25600"];
+        args.extend(extra);
+        c(&args, mentions);
+    };
+    for delay in ["1e308", "1e15", "11", "-0.1"] {
+        rated(&["--max-delay", delay], &["--max-delay", "[0, 10] s"]);
+    }
+    for s in ["1e-300", "1e300", "0"] {
+        rated(&["--sensitivity", s], &["--sensitivity", "[1e-6, 1e6]"]);
+    }
+    rated(
+        &["--max-speed-variation", "1e300"],
+        &["--max-speed-variation", "[0.001, 2]"],
+    );
+    rated(&["--speed-bin", "1e-300"], &["--speed-bin", "[1, 1e5] rpm"]);
+    rated(
+        &["--torque-bin", "1e300"],
+        &["--torque-bin", "[0.01, 1e6] N·m"],
+    );
+    rated(
+        &["--predicted-sample-rate", "1e20"],
+        &["--predicted-sample-rate"],
+    );
+    rated(&["--tacho-sample-rate", "1e20"], &["--tacho-sample-rate"]);
+    rated(
+        &["--tacho-pulses", "1e300"],
+        &["--tacho-pulses", "[0.01, 1e5]"],
+    );
+}
