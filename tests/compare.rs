@@ -5,6 +5,8 @@
 #[path = "compare/bad_input.rs"]
 mod bad_input;
 mod common;
+#[path = "compare/epoch.rs"]
+mod epoch;
 #[path = "compare/extract.rs"]
 mod extract;
 
@@ -429,8 +431,10 @@ fn replay_predicts_the_recorded_outputs_and_sees_a_changed_model() {
         "3",
         "--json",
     ];
+    // The replayed blocks are the recorded ones, on the same stamps: with
+    // no delay search the levels agree exactly.
     let mut same = base.to_vec();
-    same.push("--replay");
+    same.extend(["--max-delay", "0", "--replay"]);
     let report = json_of(&same);
     assert_eq!(report["predicted"], "replay:accel_px");
     for h in report["harmonics"].as_array().unwrap() {
@@ -559,19 +563,26 @@ fn headerless_blocks_follow_on_by_their_count_of_samples() {
     use gearnoise::compare::signal::BlockCount;
     // 256-sample blocks at 25.6 kHz (10 ms), received with up to 3 ms of jitter.
     let mut count = BlockCount::default();
-    let jitter = [0.0, 0.003, 0.001, 0.0025, 0.0];
-    let starts: Vec<f64> = jitter
+    let jitter_ns = [0, 3_000_000, 1_000_000, 2_500_000, 0];
+    let ms = 1_000_000;
+    let starts: Vec<i64> = jitter_ns
         .iter()
         .enumerate()
-        .map(|(k, j)| count.start(1.0 + 0.01 * (k + 1) as f64 + j, 256, 25_600.0))
+        .map(|(k, j)| count.start(1000 * ms + 10 * ms * (k as i64 + 1) + j, 256, 25_600.0))
         .collect();
     // The first ends when received; the others follow on exactly.
     for (k, s) in starts.iter().enumerate() {
-        assert!(
-            (s - (1.0 + 0.01 * k as f64)).abs() < 1e-12,
-            "block {k}: {s}"
-        );
+        assert_eq!(*s, 1000 * ms + 10 * ms * k as i64, "block {k}");
     }
     // After a 1 s gap the count restarts at the receive time.
-    assert!((count.start(2.5, 256, 25_600.0) - 2.49).abs() < 1e-12);
+    assert_eq!(count.start(2500 * ms, 256, 25_600.0), 2490 * ms);
+    // At 2026 epoch times, 200 000 blocks of 512 samples at 51.2 kHz later
+    // the count is still exact to the ns.
+    let epoch = 1_767_225_600_000_000_000i64;
+    let mut count = BlockCount::default();
+    let mut last = 0;
+    for k in 1..=200_000i64 {
+        last = count.start(epoch + 10 * ms * k + (k % 7) * ms, 512, 51_200.0);
+    }
+    assert_eq!(last, epoch + ms + 10 * ms * 199_999);
 }

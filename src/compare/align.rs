@@ -32,7 +32,12 @@ pub const MAX_LAG: usize = 1 << 20;
 
 /// The first and last time of each signal as text, for errors.
 fn span(s: &Signal) -> String {
-    format!("{} covers {:.3}–{:.3} s", s.name, s.t0, s.end())
+    format!(
+        "{} covers {:.3}–{:.3} s",
+        s.name,
+        s.clock_s(s.t0),
+        s.clock_s(s.end())
+    )
 }
 
 /// Estimates the delay of `measured` relative to `predicted`, searching

@@ -202,15 +202,24 @@ pub fn compare(path: &Path, options: &CompareOptions) -> Result<CompareReport, C
         Some(params) => replayed::replayed_stream(path, params, &options.predicted.spec.field)?,
         None => raw.pop().unwrap_or_default(),
     };
-    let measured = raw[0].to_signal(options.measured.sampling.sample_rate_hz)?;
-    let predicted = predicted_raw.to_signal(options.predicted.sampling.sample_rate_hz)?;
+    // Seconds count from the whole second at or before the first stamp.
+    let first = raw
+        .iter()
+        .chain([&predicted_raw])
+        .filter_map(signal::RawStream::first_ns)
+        .min()
+        .unwrap_or(0);
+    let origin = first - first.rem_euclid(1_000_000_000);
+    let measured = raw[0].to_signal(options.measured.sampling.sample_rate_hz, origin)?;
+    let predicted = predicted_raw.to_signal(options.predicted.sampling.sample_rate_hz, origin)?;
     let speed = match options.tacho_pulses_per_rev {
-        Some(n) => {
-            signal::tacho_speed(&raw[1].to_signal(options.speed.sampling.sample_rate_hz)?, n)?
-        }
-        None => raw[1].to_track(),
+        Some(n) => signal::tacho_speed(
+            &raw[1].to_signal(options.speed.sampling.sample_rate_hz, origin)?,
+            n,
+        )?,
+        None => raw[1].to_track(origin),
     };
-    let torque = raw.get(2).map(|r| r.to_track());
+    let torque = raw.get(2).map(|r| r.to_track(origin));
     compare_signals(
         path.to_path_buf(),
         measured,
@@ -221,15 +230,21 @@ pub fn compare(path: &Path, options: &CompareOptions) -> Result<CompareReport, C
     )
 }
 
-/// The comparison of signals already read.
+/// The comparison of signals already read. Times of both signals, the
+/// speed and the torque count from the same origin (`measured.origin_ns`;
+/// the predicted signal is moved onto it when its own differs).
 pub fn compare_signals(
     input: PathBuf,
     mut measured: Signal,
-    predicted: Signal,
+    mut predicted: Signal,
     speed: &Track,
     torque: Option<&Track>,
     options: &CompareOptions,
 ) -> Result<CompareReport, CompareError> {
+    if predicted.origin_ns != measured.origin_ns {
+        predicted.t0 += (predicted.origin_ns - measured.origin_ns) as f64 * 1e-9;
+        predicted.origin_ns = measured.origin_ns;
+    }
     let alignment = if options.max_delay_s > 0.0 {
         estimate_delay(&measured, &predicted, options.max_delay_s)?
     } else {
@@ -239,11 +254,11 @@ pub fn compare_signals(
             return Err(CompareError::Overlap(format!(
                 "{} covers {:.3}–{:.3} s, {} covers {:.3}–{:.3} s",
                 measured.name,
-                measured.t0,
-                measured.end(),
+                measured.clock_s(measured.t0),
+                measured.clock_s(measured.end()),
                 predicted.name,
-                predicted.t0,
-                predicted.end()
+                predicted.clock_s(predicted.t0),
+                predicted.clock_s(predicted.end())
             )));
         }
         Alignment {
@@ -258,7 +273,7 @@ pub fn compare_signals(
     let map = order::PhaseMap::new(speed)?;
     let (_, max_rpm) = map.speed_range(start, end);
     order::check_sample_rates([&measured, &predicted], &options.order, max_rpm)?;
-    let analysis = analyse(&measured, &predicted, speed, torque, &options.order)?;
+    let mut analysis = analyse(&measured, &predicted, speed, torque, &options.order)?;
     if analysis.windows.is_empty() {
         let total = analysis.skipped_unsteady + analysis.skipped_gaps;
         return Err(if analysis.skipped_unsteady > 0 {
@@ -274,10 +289,17 @@ pub fn compare_signals(
             }
         } else {
             CompareError::Overlap(format!(
-                "the common span {start:.3}–{end:.3} s holds no whole window of {} revolutions",
+                "the common span {:.3}–{:.3} s holds no whole window of {} revolutions",
+                measured.clock_s(start),
+                measured.clock_s(end),
                 options.order.revolutions
             ))
         });
+    }
+    // Window times as the bag's clock shows them.
+    for w in &mut analysis.windows {
+        w.start_s = measured.clock_s(w.start_s);
+        w.end_s = measured.clock_s(w.end_s);
     }
     Ok(CompareReport::new(
         input,

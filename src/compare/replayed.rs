@@ -62,7 +62,7 @@ pub fn replayed_stream(
             let start = stream.values.len();
             stream.values.extend_from_slice(&out[0]);
             stream.pieces.push((
-                block.header.stamp.as_secs_f64(),
+                block.header.stamp.as_nanos(),
                 Some(block.sample_rate_hz),
                 start,
                 out[0].len(),

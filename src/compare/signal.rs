@@ -6,6 +6,12 @@
 //! the type has one) or by a given sample rate; blocks without a header are
 //! placed by [`BlockCount`] (ending at their log time, then by the count of
 //! samples).
+//!
+//! Time base: stamps and log times stay integer nanoseconds until a stream
+//! becomes a [`Signal`]; sample indices come from integer differences of
+//! them, and the seconds of a signal or track count from a whole-second
+//! `origin_ns` near its start (never f64 seconds of Unix time, whose ulp is
+//! 2.4e-7 s in 2026), so no rounding accumulates over blocks.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -74,9 +80,9 @@ pub struct Sampling {
 pub struct RawStream {
     /// What was asked for.
     pub name: String,
-    /// Per message: stamp (s), sample rate of its block (Hz, None for a
+    /// Per message: stamp (ns), sample rate of its block (Hz, None for a
     /// scalar), first index into `values`, number of values.
-    pub pieces: Vec<(f64, Option<f64>, usize, usize)>,
+    pub pieces: Vec<(i64, Option<f64>, usize, usize)>,
     /// Every value, already scaled.
     pub values: Vec<f64>,
 }
@@ -86,8 +92,10 @@ pub struct RawStream {
 pub struct Signal {
     /// What it is (`TOPIC:FIELD`).
     pub name: String,
-    /// Time of sample 0, s.
+    /// Time of sample 0, s after `origin_ns`.
     pub t0: f64,
+    /// What t = 0 is, ns (of the bag's clock, e.g. Unix time).
+    pub origin_ns: i64,
     /// Sample rate, Hz.
     pub fs: f64,
     /// Samples; NaN where the recording had a gap (for scalar streams, gaps
@@ -96,9 +104,14 @@ pub struct Signal {
 }
 
 impl Signal {
-    /// Time of the last sample, s.
+    /// Time of the last sample, s after `origin_ns`.
     pub fn end(&self) -> f64 {
         self.t0 + (self.samples.len().max(1) - 1) as f64 / self.fs
+    }
+
+    /// `t` (s after `origin_ns`) on the bag's clock, s: for messages only.
+    pub fn clock_s(&self, t: f64) -> f64 {
+        self.origin_ns as f64 * 1e-9 + t
     }
 }
 
@@ -107,7 +120,7 @@ impl Signal {
 pub struct Track {
     /// What it is (`TOPIC:FIELD`).
     pub name: String,
-    /// Stamps, s, increasing.
+    /// Stamps, s after the origin of the signals it goes with, increasing.
     pub times: Vec<f64>,
     /// Values.
     pub values: Vec<f64>,
@@ -162,8 +175,8 @@ pub struct FieldReader {
 /// What one message holds of a [`FieldReader`]'s field.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Piece {
-    /// `header.stamp`, s (None when the type has no header).
-    pub stamp: Option<f64>,
+    /// `header.stamp`, ns (None when the type has no header).
+    pub stamp: Option<i64>,
     /// Sample rate of the block, Hz (None for a scalar field).
     pub rate: Option<f64>,
     /// The values, already scaled.
@@ -244,9 +257,10 @@ impl FieldReader {
         self.extractor
             .extract(payload, &mut self.scratch)
             .map_err(|e| field_error(&self.spec, e.to_string()))?;
+        // sec (int32) and nanosec (uint32) are exact in f64.
         let stamp = self
             .has_stamp
-            .then(|| self.scratch[1][0] + self.scratch[2][0] * 1e-9);
+            .then(|| self.scratch[1][0] as i64 * 1_000_000_000 + self.scratch[2][0] as i64);
         let rate = match self.shape {
             Shape::Scalar => None,
             Shape::Array => {
@@ -279,31 +293,52 @@ impl FieldReader {
 }
 
 /// A headerless block further than this from where the count of samples puts it
-/// (a gap, a restart of the publisher) restarts the count at its receive time, s.
-pub const MAX_COUNT_DRIFT_S: f64 = 0.25;
+/// (a gap, a restart of the publisher) restarts the count at its receive time, ns.
+pub const MAX_COUNT_DRIFT_NS: i64 = 250_000_000;
+
+/// Nanoseconds of `samples` samples at `fs` Hz, rounded.
+fn samples_ns(samples: u64, fs: f64) -> i64 {
+    (samples as f64 * 1e9 / fs).round() as i64
+}
 
 /// Where the blocks of a stream without `header.stamp` start: a block ends
 /// when it is received, and the next follows on by the count of samples
 /// (exact spacing, whatever the receive jitter) while that stays within
-/// [`MAX_COUNT_DRIFT_S`] of its own receive time. The same rule live (the
-/// node's comparison) and offline (`compare` on the recording).
+/// [`MAX_COUNT_DRIFT_NS`] of its own receive time. The same rule live (the
+/// node's comparison) and offline (`compare` on the recording). Integer
+/// throughout: the start of block k is the anchor (ns) plus the samples
+/// counted since it, converted once, so nothing accumulates in rounding.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BlockCount {
-    /// Where the count has reached, s.
-    counted: Option<f64>,
+    /// Start of the count (ns) and the rate it counts at (Hz).
+    anchor: Option<(i64, f64)>,
+    /// Samples counted since the anchor.
+    counted: u64,
 }
 
 impl BlockCount {
-    /// The start (s) of a block of `samples` samples at `fs` Hz received at `received` s.
-    pub fn start(&mut self, received: f64, samples: usize, fs: f64) -> f64 {
-        let duration = samples as f64 / fs;
-        let start = match self.counted {
-            Some(c) if (c + duration - received).abs() <= MAX_COUNT_DRIFT_S => c,
-            _ => received - duration,
-        };
-        self.counted = Some(start + duration);
+    /// The start (ns) of a block of `samples` samples at `fs` Hz received at `received_ns`.
+    pub fn start(&mut self, received_ns: i64, samples: usize, fs: f64) -> i64 {
+        let n = samples as u64;
+        let duration = samples_ns(n, fs);
+        if let Some((anchor, rate)) = self.anchor {
+            let start = anchor.saturating_add(samples_ns(self.counted, fs));
+            let drift = start.saturating_add(duration).abs_diff(received_ns);
+            if rate == fs && drift <= MAX_COUNT_DRIFT_NS as u64 {
+                self.counted += n;
+                return start;
+            }
+        }
+        let start = received_ns.saturating_sub(duration);
+        self.anchor = Some((start, fs));
+        self.counted = n;
         start
     }
+}
+
+/// A log time (ns, unsigned) as signed ns; past 2262 it saturates.
+pub fn log_time_ns(log_time: u64) -> i64 {
+    i64::try_from(log_time).unwrap_or(i64::MAX)
 }
 
 /// Reads every requested stream in one pass over the bag at `path`.
@@ -352,7 +387,7 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
         };
         for (slot, field) in topic_jobs.iter_mut() {
             let piece = field.read(&msg.data)?;
-            let received = msg.log_time as f64 * 1e-9;
+            let received = log_time_ns(msg.log_time);
             let stamp = match (piece.stamp, piece.rate) {
                 (Some(s), _) => s,
                 (None, Some(fs)) => counts[*slot].start(received, piece.values.len(), fs),
@@ -404,22 +439,28 @@ pub fn fill_short_gaps(samples: &mut [f64], max: usize) {
 }
 
 impl RawStream {
-    /// The samples as a uniform signal. Blocks are placed at their stamps
-    /// (gaps become NaN); scalar samples at `fs` (given, or 1 / the median
-    /// stamp spacing).
-    pub fn to_signal(&self, fs: Option<f64>) -> Result<Signal, CompareError> {
+    /// The first stamp, ns (None without samples).
+    pub fn first_ns(&self) -> Option<i64> {
+        self.pieces.iter().map(|p| p.0).min()
+    }
+
+    /// The samples as a uniform signal, its times in s after `origin_ns`.
+    /// Blocks are placed at their stamps (gaps become NaN); scalar samples
+    /// at `fs` (given, or 1 / the median stamp spacing). Sample indices come
+    /// from integer ns differences to the first stamp.
+    pub fn to_signal(&self, fs: Option<f64>, origin_ns: i64) -> Result<Signal, CompareError> {
         let mut pieces = self.pieces.clone();
-        pieces.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pieces.sort_by_key(|p| p.0);
         let block_rate = pieces.iter().find_map(|p| p.1);
         let fs = match (fs, block_rate) {
             (_, Some(r)) => r,
             (Some(r), None) => r,
             (None, None) => {
-                let mut dt: Vec<f64> = pieces.windows(2).map(|w| w[1].0 - w[0].0).collect();
-                dt.retain(|d| *d > 0.0);
-                dt.sort_by(f64::total_cmp);
+                let mut dt: Vec<i64> = pieces.windows(2).map(|w| w[1].0 - w[0].0).collect();
+                dt.retain(|d| *d > 0);
+                dt.sort_unstable();
                 match dt.get(dt.len() / 2) {
-                    Some(d) => 1.0 / d,
+                    Some(&d) => 1e9 / d as f64,
                     None => {
                         return Err(CompareError::Signal {
                             stream: self.name.clone(),
@@ -429,10 +470,10 @@ impl RawStream {
                 }
             }
         };
-        let t0 = pieces.first().map_or(0.0, |p| p.0);
-        let last = pieces.last().map_or(0.0, |p| p.0);
+        let t0 = pieces.first().map_or(0, |p| p.0);
+        let index = |t: i64| (t.saturating_sub(t0) as f64 * fs / 1e9).round();
+        let span = index(pieces.last().map_or(t0, |p| p.0));
         let tail = pieces.last().map_or(0, |p| p.3);
-        let span = ((last - t0) * fs).round();
         let len = if span < (1u64 << 31) as f64 {
             span as usize + tail.max(1)
         } else {
@@ -450,25 +491,29 @@ impl RawStream {
         }
         let mut samples = vec![f64::NAN; len];
         for &(t, _, start, n) in &pieces {
-            let i0 = ((t - t0) * fs).round() as usize;
+            let i0 = index(t) as usize;
             let end = (i0 + n).min(len);
-            samples[i0..end].copy_from_slice(&self.values[start..start + (end - i0)]);
+            if i0 < end {
+                samples[i0..end].copy_from_slice(&self.values[start..start + (end - i0)]);
+            }
         }
         if block_rate.is_none() {
             fill_short_gaps(&mut samples, MAX_FILLED_GAP);
         }
         Ok(Signal {
             name: self.name.clone(),
-            t0,
+            t0: t0.saturating_sub(origin_ns) as f64 * 1e-9,
+            origin_ns,
             fs,
             samples,
         })
     }
 
-    /// The samples as a track (time, value), sorted by time.
-    pub fn to_track(&self) -> Track {
+    /// The samples as a track (time in s after `origin_ns`, value), sorted by time.
+    pub fn to_track(&self, origin_ns: i64) -> Track {
         let mut points: Vec<(f64, f64)> = Vec::with_capacity(self.values.len());
         for &(t, rate, start, n) in &self.pieces {
+            let t = t.saturating_sub(origin_ns) as f64 * 1e-9;
             for k in 0..n {
                 let dt = rate.map_or(0.0, |r| k as f64 / r);
                 points.push((t + dt, self.values[start + k]));

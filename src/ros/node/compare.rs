@@ -9,7 +9,7 @@ use ros2_client::{Node, Subscription};
 
 use super::topics::subscription;
 use crate::compare::signal::{
-    BlockCount, FieldReader, Piece, Request, Sampling, Scaling, StreamSpec,
+    log_time_ns, BlockCount, FieldReader, Piece, Request, Sampling, Scaling, StreamSpec,
 };
 use crate::compare::{unit_scale, LiveComparison};
 use crate::config::ParamSet;
@@ -184,7 +184,7 @@ pub struct LiveCompare {
     epoch_ns: Option<u64>,
     /// Time after the last measured sample taken, s since the epoch.
     last_t: f64,
-    /// Where headerless blocks start (s since the epoch).
+    /// Where headerless blocks start (node-clock ns).
     counted: BlockCount,
     stats: MeasuredStats,
     /// `bad` at the last diagnostics report.
@@ -252,13 +252,18 @@ impl LiveCompare {
             return Err(format!("sample {bad}: accepted finite numbers"));
         }
         // Before the first predicted block there is nothing to compare with.
-        let Some(received) = self.rel_s(receive_ns as i64) else {
+        let Some(received) = self.rel_s(log_time_ns(receive_ns)) else {
             return Ok(());
         };
         let fs = rate.unwrap_or(1.0);
         let t0 = match stamp {
-            Some(s) => self.rel_s((s * 1e9).round() as i64).unwrap_or(received),
-            None => self.counted.start(received, values.len(), fs),
+            Some(s) => self.rel_s(s).unwrap_or(received),
+            None => {
+                let start = self
+                    .counted
+                    .start(log_time_ns(receive_ns), values.len(), fs);
+                self.rel_s(start).unwrap_or(received)
+            }
         };
         // Keep time increasing: samples at or before the last one taken are dropped.
         let skip = if t0 > self.last_t - 0.5 / fs {
