@@ -100,6 +100,56 @@ pub fn unit_scale(word: &str) -> Result<f64, CompareError> {
     })
 }
 
+/// Accepted sample rates of every stream, Hz (`--sample-rate`, the other
+/// rate options and a block's `sample_rate_hz` field).
+pub const SAMPLE_RATE_RANGE_HZ: (f64, f64) = (1.0, 1e7);
+/// Accepted `--sensitivity`, recorded units per `--unit`.
+pub const SENSITIVITY_RANGE: (f64, f64) = (1e-6, 1e6);
+/// Accepted `--max-delay`, s.
+pub const MAX_DELAY_RANGE_S: (f64, f64) = (0.0, 10.0);
+/// Accepted `--max-speed-variation`, (max − min) / mean.
+pub const SPEED_VARIATION_RANGE: (f64, f64) = (0.001, 2.0);
+/// Accepted `--speed-bin`, rpm.
+pub const SPEED_BIN_RANGE_RPM: (f64, f64) = (1.0, 1e5);
+/// Accepted `--torque-bin`, N·m.
+pub const TORQUE_BIN_RANGE_NM: (f64, f64) = (0.01, 1e6);
+/// Accepted `--tacho-pulses`, pulses per pinion revolution.
+pub const TACHO_PULSES_RANGE: (f64, f64) = (0.01, 1e5);
+
+/// A number as an error line shows it: plain when short, else in exponent
+/// form (1e308 rather than 309 digits).
+pub fn short_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e5).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// `Ok(v)` when `v` is finite and in [low, high], else an error naming the
+/// option `name`, the value and the range (in `unit`, may be empty).
+pub fn check_option(
+    name: &str,
+    v: f64,
+    (low, high): (f64, f64),
+    unit: &str,
+) -> Result<f64, CompareError> {
+    if v.is_finite() && (low..=high).contains(&v) {
+        return Ok(v);
+    }
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    Err(CompareError::Option(format!(
+        "{name} {}: accepted a number in [{}, {}]{unit}",
+        short_number(v),
+        short_number(low),
+        short_number(high)
+    )))
+}
+
 /// Where the predicted stream comes from by default.
 pub const DEFAULT_PREDICTED: &str = "/gearnoise/vibration:accel_px";
 /// The ShaftState field giving the speed, rpm, and the torque, N·m.
@@ -152,15 +202,24 @@ pub fn compare(path: &Path, options: &CompareOptions) -> Result<CompareReport, C
         Some(params) => replayed::replayed_stream(path, params, &options.predicted.spec.field)?,
         None => raw.pop().unwrap_or_default(),
     };
-    let measured = raw[0].to_signal(options.measured.sampling.sample_rate_hz)?;
-    let predicted = predicted_raw.to_signal(options.predicted.sampling.sample_rate_hz)?;
+    // Seconds count from the whole second at or before the first stamp.
+    let first = raw
+        .iter()
+        .chain([&predicted_raw])
+        .filter_map(signal::RawStream::first_ns)
+        .min()
+        .unwrap_or(0);
+    let origin = first - first.rem_euclid(1_000_000_000);
+    let measured = raw[0].to_signal(options.measured.sampling.sample_rate_hz, origin)?;
+    let predicted = predicted_raw.to_signal(options.predicted.sampling.sample_rate_hz, origin)?;
     let speed = match options.tacho_pulses_per_rev {
-        Some(n) => {
-            signal::tacho_speed(&raw[1].to_signal(options.speed.sampling.sample_rate_hz)?, n)?
-        }
-        None => raw[1].to_track(),
+        Some(n) => signal::tacho_speed(
+            &raw[1].to_signal(options.speed.sampling.sample_rate_hz, origin)?,
+            n,
+        )?,
+        None => raw[1].to_track(origin),
     };
-    let torque = raw.get(2).map(|r| r.to_track());
+    let torque = raw.get(2).map(|r| r.to_track(origin));
     compare_signals(
         path.to_path_buf(),
         measured,
@@ -171,15 +230,21 @@ pub fn compare(path: &Path, options: &CompareOptions) -> Result<CompareReport, C
     )
 }
 
-/// The comparison of signals already read.
+/// The comparison of signals already read. Times of both signals, the
+/// speed and the torque count from the same origin (`measured.origin_ns`;
+/// the predicted signal is moved onto it when its own differs).
 pub fn compare_signals(
     input: PathBuf,
     mut measured: Signal,
-    predicted: Signal,
+    mut predicted: Signal,
     speed: &Track,
     torque: Option<&Track>,
     options: &CompareOptions,
 ) -> Result<CompareReport, CompareError> {
+    if predicted.origin_ns != measured.origin_ns {
+        predicted.t0 += (predicted.origin_ns - measured.origin_ns) as f64 * 1e-9;
+        predicted.origin_ns = measured.origin_ns;
+    }
     let alignment = if options.max_delay_s > 0.0 {
         estimate_delay(&measured, &predicted, options.max_delay_s)?
     } else {
@@ -189,11 +254,11 @@ pub fn compare_signals(
             return Err(CompareError::Overlap(format!(
                 "{} covers {:.3}–{:.3} s, {} covers {:.3}–{:.3} s",
                 measured.name,
-                measured.t0,
-                measured.end(),
+                measured.clock_s(measured.t0),
+                measured.clock_s(measured.end()),
                 predicted.name,
-                predicted.t0,
-                predicted.end()
+                predicted.clock_s(predicted.t0),
+                predicted.clock_s(predicted.end())
             )));
         }
         Alignment {
@@ -208,7 +273,7 @@ pub fn compare_signals(
     let map = order::PhaseMap::new(speed)?;
     let (_, max_rpm) = map.speed_range(start, end);
     order::check_sample_rates([&measured, &predicted], &options.order, max_rpm)?;
-    let analysis = analyse(&measured, &predicted, speed, torque, &options.order)?;
+    let mut analysis = analyse(&measured, &predicted, speed, torque, &options.order)?;
     if analysis.windows.is_empty() {
         let total = analysis.skipped_unsteady + analysis.skipped_gaps;
         return Err(if analysis.skipped_unsteady > 0 {
@@ -224,10 +289,17 @@ pub fn compare_signals(
             }
         } else {
             CompareError::Overlap(format!(
-                "the common span {start:.3}–{end:.3} s holds no whole window of {} revolutions",
+                "the common span {:.3}–{:.3} s holds no whole window of {} revolutions",
+                measured.clock_s(start),
+                measured.clock_s(end),
                 options.order.revolutions
             ))
         });
+    }
+    // Window times as the bag's clock shows them.
+    for w in &mut analysis.windows {
+        w.start_s = measured.clock_s(w.start_s);
+        w.end_s = measured.clock_s(w.end_s);
     }
     Ok(CompareReport::new(
         input,
