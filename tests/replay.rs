@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::{Command, Output};
 
+use common::bags::edited_runup;
 use common::python::run_script;
 use gearnoise::recording::BagReader;
 use gearnoise::ros::{from_cdr_payload, HarmonicSpl, VibrationBlock};
@@ -438,42 +439,6 @@ type Case<'a> = (
     &'a [&'a str],
 );
 
-/// A copy of `bags/runup` at `dst` with its ShaftState schema text passed
-/// through `schema` and each message's payload through `payload` (None drops
-/// the message), written by the project's writer.
-fn edited_runup(
-    dst: &Path,
-    schema: impl Fn(&str) -> String,
-    payload: impl Fn(&gearnoise::recording::BagMessage) -> Option<Vec<u8>>,
-) {
-    use gearnoise::recording::{BagWriter, TopicSpec, WriterOptions};
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("bags/runup");
-    let reader = BagReader::open(&src).unwrap();
-    let mut w = BagWriter::create(dst, WriterOptions::default()).unwrap();
-    let mut ids = BTreeMap::new();
-    for t in reader.topics() {
-        let mut text = t.schema_text.clone();
-        if t.type_name.ends_with("/ShaftState") {
-            text = schema(&text);
-        }
-        let spec = TopicSpec {
-            topic: t.topic.clone(),
-            type_name: t.type_name.clone(),
-            schema_text: text,
-            qos_profiles: t.qos_profiles.clone(),
-        };
-        ids.insert(t.topic.clone(), w.add_topic(&spec).unwrap());
-    }
-    for m in reader.messages() {
-        let m = m.unwrap();
-        if let Some(data) = payload(&m) {
-            w.write(ids[&m.topic.topic], m.log_time, m.publish_time, &data)
-                .unwrap();
-        }
-    }
-    w.finish().unwrap();
-}
-
 /// Bags replay cannot run on are refused with one line naming what is
 /// wrong, and a replay that fails midway leaves no finished-looking bag.
 #[test]
@@ -523,7 +488,7 @@ fn bags_replay_cannot_run_on_are_refused_and_leave_no_output() {
     ];
     for (name, schema, payload, needles) in cases {
         let bag = tmp.path().join(name);
-        edited_runup(&bag, schema, payload);
+        edited_runup(Path::new("bags/runup"), &bag, schema, payload);
         let out = tmp.path().join(format!("{name}.out"));
         let o = gearnoise(&["replay", s(&bag), "-o", s(&out)]);
         let err = String::from_utf8_lossy(&o.stderr);

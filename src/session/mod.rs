@@ -244,9 +244,16 @@ fn rel_s(ns: u64, epoch: u64) -> f64 {
     (ns as i128 - epoch as i128) as f64 * 1e-9
 }
 
-/// s since `epoch` → ns (saturating at 0).
+/// s since `epoch` → ns (saturating at 0 and at `u64::MAX`).
 fn abs_ns(s: f64, epoch: u64) -> u64 {
-    (epoch as i128 + (s * 1e9).round() as i128).max(0) as u64
+    checked_abs_ns(s, epoch).unwrap_or(u64::MAX)
+}
+
+/// s since `epoch` → ns (saturating at 0); None past the end of the u64 ns
+/// clock (year 2554): a block ending there never comes due, so a bag logged
+/// up to `u64::MAX` ns cannot make the block loop run forever.
+fn checked_abs_ns(s: f64, epoch: u64) -> Option<u64> {
+    u64::try_from((epoch as i128 + (s * 1e9).round() as i128).max(0)).ok()
 }
 
 impl Session {
@@ -293,10 +300,7 @@ impl Session {
     /// End of the next block, node-clock ns (None before the first accepted drive input).
     pub fn next_due_ns(&self) -> Option<u64> {
         let epoch = self.epoch_ns.filter(|_| self.started)?;
-        Some(abs_ns(
-            self.pipeline.time() + self.pipeline.block_seconds(),
-            epoch,
-        ))
+        checked_abs_ns(self.pipeline.time() + self.pipeline.block_seconds(), epoch)
     }
 
     /// Compute every block whose end is ≤ `now_ns`, passing each output to `sink`
@@ -330,9 +334,9 @@ impl Session {
     }
 
     /// End of the j-th block from now (j ≥ 1), ns: what [`Self::next_due_ns`]
-    /// will say before it.
-    fn block_end_ns(&self, j: u64, epoch: u64) -> u64 {
-        abs_ns(
+    /// will say before it (None past the end of the clock).
+    fn block_end_ns(&self, j: u64, epoch: u64) -> Option<u64> {
+        checked_abs_ns(
             self.pipeline.time_after_blocks(j - 1) + self.pipeline.block_seconds(),
             epoch,
         )
@@ -345,19 +349,20 @@ impl Session {
         // The last block ending by the limit: double, then bisect.
         const MAX_BLOCKS: u64 = 1 << 62;
         let mut hi = 1;
-        while hi < MAX_BLOCKS && self.block_end_ns(2 * hi, epoch) <= limit_ns {
+        let ends_by = |j| self.block_end_ns(j, epoch).is_some_and(|e| e <= limit_ns);
+        while hi < MAX_BLOCKS && ends_by(2 * hi) {
             hi *= 2;
         }
         let (mut lo, mut hi) = (hi, (2 * hi).min(MAX_BLOCKS));
         while hi - lo > 1 {
             let mid = lo + (hi - lo) / 2;
-            if self.block_end_ns(mid, epoch) <= limit_ns {
+            if ends_by(mid) {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        let last_end = self.block_end_ns(lo, epoch);
+        let last_end = self.block_end_ns(lo, epoch).unwrap_or(limit_ns);
         self.health.stale_blocks += lo;
         self.health.stale = true;
         self.health.input_age_s = self.pipeline.skip_stale_blocks(lo);

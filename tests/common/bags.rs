@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use gearnoise::recording::{BagWriter, TopicId, TopicSpec, WriterOptions};
+use gearnoise::recording::{BagMessage, BagReader, BagWriter, TopicId, TopicSpec, WriterOptions};
 
 /// Log time of the first sample message (a real epoch time: rosbags skips chunks starting at 0).
 pub const T0: u64 = 1_765_000_000_000_000_000;
@@ -348,4 +348,49 @@ pub fn broken_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("bags")
         .join("broken")
+}
+
+/// A copy of the bag at `src` (e.g. `bags/runup`) at `dst` with its ShaftState schema text passed
+/// through `schema` and each message's payload through `payload` (None drops
+/// the message), written by the project's writer.
+pub fn edited_runup(
+    src: &Path,
+    dst: &Path,
+    schema: impl Fn(&str) -> String,
+    payload: impl Fn(&BagMessage) -> Option<Vec<u8>>,
+) {
+    edited_bag(src, dst, schema, |m| payload(m).map(|d| (m.log_time, d)));
+}
+
+/// [`edited_runup`] whose `edit` gives each kept message's log time and payload.
+pub fn edited_bag(
+    src: &Path,
+    dst: &Path,
+    schema: impl Fn(&str) -> String,
+    edit: impl Fn(&BagMessage) -> Option<(u64, Vec<u8>)>,
+) {
+    let reader = BagReader::open(src).unwrap();
+    let mut w = BagWriter::create(dst, WriterOptions::default()).unwrap();
+    let mut ids = BTreeMap::new();
+    for t in reader.topics() {
+        let mut text = t.schema_text.clone();
+        if t.type_name.ends_with("/ShaftState") {
+            text = schema(&text);
+        }
+        let spec = TopicSpec {
+            topic: t.topic.clone(),
+            type_name: t.type_name.clone(),
+            schema_text: text,
+            qos_profiles: t.qos_profiles.clone(),
+        };
+        ids.insert(t.topic.clone(), w.add_topic(&spec).unwrap());
+    }
+    for m in reader.messages() {
+        let m = m.unwrap();
+        if let Some((log_time, data)) = edit(&m) {
+            w.write(ids[&m.topic.topic], log_time, m.publish_time, &data)
+                .unwrap();
+        }
+    }
+    w.finish().unwrap();
 }

@@ -41,3 +41,42 @@ pub fn rejected(args: &[&str], mentions: &[&str]) -> String {
     }
     stderr
 }
+
+/// [`run`], killed after `secs` seconds: None if it had not finished by then
+/// (a hang), else its output (collected in files, so a chatty child never
+/// blocks on a full pipe).
+pub fn run_within(args: &[&str], secs: u64) -> Option<Output> {
+    use std::io::{Read, Seek};
+    use std::time::{Duration, Instant};
+    let (mut out, mut err) = (tempfile::tempfile().unwrap(), tempfile::tempfile().unwrap());
+    let mut child = Command::new(BIN)
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(out.try_clone().unwrap())
+        .stderr(err.try_clone().unwrap())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if Instant::now() > deadline {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut read = |f: &mut std::fs::File| {
+        let mut v = Vec::new();
+        f.rewind().unwrap();
+        f.read_to_end(&mut v).unwrap();
+        v
+    };
+    Some(Output {
+        status,
+        stdout: read(&mut out),
+        stderr: read(&mut err),
+    })
+}
