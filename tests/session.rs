@@ -387,3 +387,43 @@ fn a_long_gap_in_the_input_is_skipped_at_once() {
         "blocks after the gap: {h:?}"
     );
 }
+
+/// A rejected value of any length is quoted as a bounded, escaped snippet: a 1 MB `kind`
+/// (with a control character in it) gives a reason of at most a few hundred bytes that
+/// says how long the value was.
+#[test]
+fn a_huge_rejected_value_is_quoted_as_a_bounded_escaped_snippet() {
+    let p = ParamSet::nasa_glenn();
+    let mut session = Session::new(&p).unwrap();
+    let huge = format!("\u{1b}[2J{}", "k".repeat(1 << 20));
+    session.receive(Received {
+        receive_ns: T0,
+        input: Input::Profile(SurfaceProfile {
+            header: Header::new(Time::from_nanos(T0 as i64), "pinion"),
+            gear: SurfaceProfile::PINION,
+            kind: huge,
+            ..SurfaceProfile::default()
+        }),
+    });
+    session.advance_to(T0 + 20 * MS, |_| {});
+    let rejections = session.take_rejections();
+    assert_eq!(rejections.len(), 1, "{rejections:?}");
+    let r = &rejections[0];
+    assert!(r.field.contains("kind"), "{}", r.field);
+    assert!(
+        r.reason.len() <= 400,
+        "reason of {} bytes: {}…",
+        r.reason.len(),
+        &r.reason[..400.min(r.reason.len())]
+    );
+    assert!(
+        !r.reason.contains('\u{1b}'),
+        "control character echoed: {}",
+        r.reason
+    );
+    assert!(
+        r.reason.contains("bytes)"),
+        "the length is not said: {}",
+        r.reason
+    );
+}

@@ -223,7 +223,7 @@ impl LiveCompare {
 
     fn reject(&mut self, why: String) {
         self.stats.bad += 1;
-        self.stats.last_bad = Some(why);
+        self.stats.last_bad = Some(crate::snippet::snippet(&why, 240));
     }
 
     /// One measured message (its CDR payload, or why it could not be decoded) received at

@@ -1,10 +1,12 @@
 //! Health of the running node on `/diagnostics`: real-time factor, block compute time,
-//! overruns, input age and the rejected-input counters per field (STALE without input).
+//! overruns, input age and the rejected-input counters per field (STALE without input; WARN
+//! for rejected or undecodable input in the period, quoted as bounded, escaped snippets).
 
 use std::time::Duration;
 
 use crate::ros::{DiagnosticArray, DiagnosticStatus, Header, KeyValue, Time};
 use crate::session::{Health, Rejected};
+use crate::snippet::snippet;
 
 /// Name of the node's diagnostic status.
 pub const STATUS_NAME: &str = "gearnoise: virtual sensor";
@@ -23,8 +25,12 @@ pub struct LoopStats {
     pub compute_max: Duration,
     /// Blocks computed more than one block duration after their end, since the start.
     pub overruns: u64,
-    /// Input messages that could not be decoded (wrong type on the topic), since the start.
+    /// Input messages that could not be decoded (wrong type on the topic, malformed or
+    /// truncated CDR), since the start.
     pub undecodable: u64,
+    /// Of those, over the period, and why the last one failed.
+    pub undecodable_in_period: u64,
+    pub last_undecodable: Option<String>,
     /// Rejections over the period (the last one is reported).
     pub rejected: u64,
     pub last_rejection: Option<Rejected>,
@@ -41,6 +47,15 @@ impl LoopStats {
         self.compute_max = self.compute_max.max(took / blocks as u32);
     }
 
+    /// Counts `n` undecodable input messages, `why` the last one failed (if any).
+    pub fn undecodable_messages(&mut self, n: u64, why: Option<String>) {
+        self.undecodable += n;
+        self.undecodable_in_period += n;
+        if let Some(why) = why {
+            self.last_undecodable = Some(snippet(&why, MAX_QUOTE_BYTES));
+        }
+    }
+
     /// Starts a new period (the overrun count carries on).
     pub fn next_period(&mut self) {
         *self = LoopStats {
@@ -49,6 +64,19 @@ impl LoopStats {
             ..LoopStats::default()
         };
     }
+}
+
+/// Longest quote of outside text (a field, a reason, a decoder's complaint), bytes.
+const MAX_QUOTE_BYTES: usize = 240;
+
+/// `kind.field: reason` of a rejection, field and reason bounded and escaped.
+fn quote(r: &Rejected) -> String {
+    format!(
+        "{}.{}: {}",
+        r.topic_kind,
+        snippet(&r.field, 64),
+        snippet(&r.reason, MAX_QUOTE_BYTES)
+    )
 }
 
 /// The diagnostics report at `stamp` for `health` and the period's `stats`.
@@ -73,14 +101,23 @@ pub fn report(stamp: Time, health: &Health, stats: &LoopStats, block_s: f64) -> 
             DiagnosticStatus::STALE,
             format!("no speed input (last: {age}); outputs stopped"),
         )
-    } else if let Some(r) = &stats.last_rejection {
-        (
-            DiagnosticStatus::WARN,
-            format!(
-                "{} input(s) rejected; last: {}.{}: {}",
-                stats.rejected, r.topic_kind, r.field, r.reason
-            ),
-        )
+    } else if stats.last_rejection.is_some() || stats.undecodable_in_period > 0 {
+        let mut parts = Vec::new();
+        if let Some(r) = &stats.last_rejection {
+            parts.push(format!(
+                "{} input(s) rejected; last: {}",
+                stats.rejected,
+                quote(r)
+            ));
+        }
+        if stats.undecodable_in_period > 0 {
+            let why = stats.last_undecodable.as_deref().unwrap_or("not decodable");
+            parts.push(format!(
+                "{} undecodable input message(s); last: {why}",
+                stats.undecodable_in_period
+            ));
+        }
+        (DiagnosticStatus::WARN, parts.join("; "))
     } else {
         (DiagnosticStatus::OK, "running".to_string())
     };
@@ -102,10 +139,7 @@ pub fn report(stamp: Time, health: &Health, stats: &LoopStats, block_s: f64) -> 
         values.push(KeyValue::new(format!("rejected.{field}"), n));
     }
     if let Some(r) = &stats.last_rejection {
-        values.push(KeyValue::new(
-            "last_rejection",
-            format!("{}.{}: {}", r.topic_kind, r.field, r.reason),
-        ));
+        values.push(KeyValue::new("last_rejection", quote(r)));
     }
     DiagnosticArray {
         header: Header::new(stamp, ""),
@@ -116,5 +150,69 @@ pub fn report(stamp: Time, health: &Health, stats: &LoopStats, block_s: f64) -> 
             hardware_id: "gearnoise".to_string(),
             values,
         }],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn running() -> Health {
+        Health {
+            input_age_s: 0.01,
+            ..Health::default()
+        }
+    }
+
+    fn status(stats: &LoopStats) -> DiagnosticStatus {
+        report(Time::from_nanos(0), &running(), stats, 0.01)
+            .status
+            .remove(0)
+    }
+
+    #[test]
+    fn undecodable_input_in_the_period_turns_the_status_warn() {
+        let mut stats = LoopStats::default();
+        assert_eq!(status(&stats).level, DiagnosticStatus::OK);
+        stats.undecodable_messages(3, Some("CDR: unexpected end of input".into()));
+        let s = status(&stats);
+        assert_eq!(s.level, DiagnosticStatus::WARN, "{}", s.message);
+        assert!(s.message.contains("3 undecodable"), "{}", s.message);
+        assert!(s.message.contains("unexpected end"), "{}", s.message);
+        // The next period without any: OK again, the total carries on.
+        stats.next_period();
+        let s = status(&stats);
+        assert_eq!(s.level, DiagnosticStatus::OK, "{}", s.message);
+        let total = s.values.iter().find(|kv| kv.key == "undecodable_messages");
+        assert_eq!(total.map(|kv| kv.value.as_str()), Some("3"));
+    }
+
+    #[test]
+    fn a_huge_rejection_reason_is_bounded_in_message_and_values() {
+        let mut stats = LoopStats::default();
+        stats.rejected = 1;
+        stats.last_rejection = Some(Rejected {
+            receive_ns: 0,
+            topic_kind: "surface_profile",
+            field: "x".repeat(1 << 20),
+            reason: "\u{7}y".repeat(1 << 19),
+        });
+        stats.undecodable_messages(1, Some("z".repeat(1 << 20)));
+        let s = status(&stats);
+        assert_eq!(s.level, DiagnosticStatus::WARN);
+        assert!(
+            s.message.len() < 1000,
+            "message of {} bytes",
+            s.message.len()
+        );
+        assert!(!s.message.contains('\u{7}'), "control character echoed");
+        for kv in &s.values {
+            assert!(
+                kv.value.len() < 1000,
+                "{} of {} bytes",
+                kv.key,
+                kv.value.len()
+            );
+        }
     }
 }

@@ -63,21 +63,27 @@ pub fn resolved_names(ros: &RosArgs) -> TopicNames {
     }
 }
 
-/// Takes every message there is (readiness is edge-triggered); returns how many could not
-/// be decoded.
+/// Takes every message there is (readiness is edge-triggered); counts in `stats` those
+/// that could not be decoded (at most 10,000 per call, so a flood cannot hold the loop).
 fn drain<M: serde::de::DeserializeOwned + 'static>(
     sub: &Subscription<M>,
+    stats: &mut LoopStats,
     mut f: impl FnMut(M),
-) -> u64 {
+) {
     let mut bad = 0;
+    let mut why = None;
     loop {
         match sub.take() {
             Ok(Some((m, _))) => f(m),
-            Ok(None) => return bad,
-            Err(_) if bad < 10_000 => bad += 1,
-            Err(_) => return bad,
+            Ok(None) => break,
+            Err(e) if bad < 10_000 => {
+                bad += 1;
+                why = Some(e.to_string());
+            }
+            Err(_) => break,
         }
     }
+    stats.undecodable_messages(bad, why);
 }
 
 /// Runs the node until `stop` is set (by SIGINT/SIGTERM), then finishes the recording.
@@ -221,7 +227,7 @@ pub fn run(
             }
         }
         if let Some(c) = &clock_sub {
-            stats.undecodable += drain(c, |m: Clock| {
+            drain(c, &mut stats, |m: Clock| {
                 let t = m.clock.as_nanos().max(0) as u64;
                 let now = sim_now.map_or(t, |s| s.max(t));
                 sim_now = Some(now);
@@ -232,9 +238,9 @@ pub fn run(
                 }
             });
         }
-        stats.undecodable += drain(&shaft, |m| held.push(Input::Shaft(m)));
-        stats.undecodable += drain(&joint, |m| held.push(Input::Joint(m)));
-        stats.undecodable += drain(&profile, |m| held.push(Input::Profile(m)));
+        drain(&shaft, &mut stats, |m| held.push(Input::Shaft(m)));
+        drain(&joint, &mut stats, |m| held.push(Input::Joint(m)));
+        drain(&profile, &mut stats, |m| held.push(Input::Profile(m)));
         let now = if sim_time { sim_now } else { Some(wall_ns()) };
         let Some(now) = now else { continue }; // sim time: inputs wait for the first /clock
         for input in held.drain(..) {
