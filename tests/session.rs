@@ -427,3 +427,38 @@ fn a_huge_rejected_value_is_quoted_as_a_bounded_escaped_snippet() {
         r.reason
     );
 }
+
+/// A ShaftState cut by 1–3 bytes and zero-padded without saying so decodes with the top
+/// bytes of torque_nm zero (3.3e-312 N·m in the DDS campaign): rejected, not applied.
+#[test]
+fn a_speed_or_torque_too_small_to_be_real_is_rejected() {
+    let p = ParamSet::nasa_glenn();
+    let mut session = Session::new(&p).unwrap();
+    let good = 45.2f64.to_le_bytes();
+    let mut inputs = vec![shaft(T0, 4000.0, 45.2)];
+    for (k, cut) in (1..=3).enumerate() {
+        let mut bytes = good;
+        bytes[8 - cut..].fill(0);
+        let torque = f64::from_le_bytes(bytes);
+        assert!(torque != 0.0 && torque.abs() < 1e-300, "{torque:e}");
+        inputs.push(shaft(T0 + (k as u64 + 1) * MS, 4000.0, torque));
+    }
+    inputs.push(shaft(T0 + 5 * MS, 3.3e-312, 45.2));
+    inputs.push(shaft(T0 + 6 * MS, 0.0, 0.0)); // zero is a real value
+    let _ = run(&mut session, &inputs, &[], T0 + 20 * MS);
+    let h = session.health();
+    assert_eq!(
+        h.rejected.get("shaft_state.torque_nm"),
+        Some(&3),
+        "{:?}",
+        h.rejected
+    );
+    assert_eq!(
+        h.rejected.get("shaft_state.speed_rpm"),
+        Some(&1),
+        "{:?}",
+        h.rejected
+    );
+    let r = session.take_rejections();
+    assert!(r[0].reason.contains("zero-padded"), "{}", r[0].reason);
+}

@@ -37,6 +37,12 @@ impl Default for InputLimits {
     }
 }
 
+/// Smallest accepted non-zero magnitude of a speed (rpm) or torque (N·m). A float64 whose
+/// 1–3 most significant bytes are zero is below it: what the last field of a message cut
+/// by 1–3 bytes decodes to when the transport zero-pads it back to 4 bytes without saying
+/// so (options 0, which no decoder can tell from valid data; see docs/threat-model.md).
+pub const MIN_MAGNITUDE: f64 = 1e-300;
+
 /// Why a drive sample was rejected (counted and reported, never fatal).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum Rejection {
@@ -49,6 +55,11 @@ pub enum Rejection {
         min: f64,
         max: f64,
     },
+    #[error(
+        "{field} = {value:e} is non-zero but below {MIN_MAGNITUDE:e} in magnitude: accepted 0 \
+         or |{field}| ≥ {MIN_MAGNITUDE:e} (a message cut short and zero-padded decodes to such values)"
+    )]
+    Implausible { field: &'static str, value: f64 },
     #[error("stamp {stamp} s is older than the last accepted stamp {last} s")]
     OutOfOrder { stamp: f64, last: f64 },
 }
@@ -57,7 +68,9 @@ impl Rejection {
     /// A short counter key: the field or `stamp`.
     pub fn field(&self) -> &'static str {
         match self {
-            Rejection::NotFinite { field, .. } | Rejection::OutOfRange { field, .. } => field,
+            Rejection::NotFinite { field, .. }
+            | Rejection::OutOfRange { field, .. }
+            | Rejection::Implausible { field, .. } => field,
             Rejection::OutOfOrder { .. } => "stamp",
         }
     }
@@ -104,6 +117,14 @@ impl DriveInputs {
         ] {
             if !value.is_finite() {
                 return Err(Rejection::NotFinite { field, value });
+            }
+        }
+        for (field, value) in [
+            ("speed_rpm", sample.speed_rpm),
+            ("torque_nm", sample.torque_nm),
+        ] {
+            if value != 0.0 && value.abs() < MIN_MAGNITUDE {
+                return Err(Rejection::Implausible { field, value });
             }
         }
         if !(0.0..=l.max_speed_rpm).contains(&sample.speed_rpm) {

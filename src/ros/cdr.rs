@@ -13,7 +13,9 @@ pub const CDR_LE_HEADER: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
 /// Encapsulation header of a big-endian CDR payload (accepted when reading).
 pub const CDR_BE_HEADER: [u8; 4] = [0x00, 0x00, 0x00, 0x00];
 
-/// At most this many bytes may follow the body (RTPS pads payloads to 4 bytes).
+/// At most this many bytes may follow the body when the writer does not say how many
+/// padding bytes it appended (options 0, as RTPS 2.3 writers and RustDDS send: RTPS pads
+/// payloads to 4 bytes).
 pub(crate) const MAX_TRAILING_PADDING: usize = 3;
 
 /// Byte order of a CDR body.
@@ -25,9 +27,25 @@ pub enum Endian {
     Big,
 }
 
-/// The byte order announced by a payload's encapsulation header, and the body.
-/// Accepts plain CDR only (XCDR2 and parameter-list encodings are rejected).
-pub fn split_payload(payload: &[u8]) -> RosResult<(Endian, &[u8])> {
+/// The body of a payload: its byte order, the bytes, and whether its end is exact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Body<'a> {
+    pub endian: Endian,
+    /// The CDR body, announced padding removed.
+    pub bytes: &'a [u8],
+    /// The writer announced its padding (XTypes 1.3 §7.6.3.1.2: the low 2 bits of the
+    /// options' second byte count the padding bytes), so the message must use the body
+    /// exactly; otherwise up to [`MAX_TRAILING_PADDING`] bytes may follow it.
+    pub exact: bool,
+}
+
+/// The body of a payload (4-byte encapsulation header, then the CDR body). Accepts plain
+/// CDR only (XCDR2 and parameter-list encodings are rejected). Padding announced in the
+/// options is removed when it was appended (the payload a multiple of 4 bytes long); a
+/// payload that does not end on 4 bytes must lack exactly the announced padding. So a
+/// message cut by 1–3 bytes and zero-padded back to the same length (which decodes as
+/// valid without the padding bits) no longer decodes.
+pub fn split_payload(payload: &[u8]) -> RosResult<Body<'_>> {
     if payload.len() < 4 {
         return Err(RosError::Payload(format!(
             "{} byte(s); accepted at least the 4-byte encapsulation header",
@@ -43,7 +61,40 @@ pub fn split_payload(payload: &[u8]) -> RosResult<(Endian, &[u8])> {
             return Err(RosError::Payload(reason));
         }
     };
-    Ok((endian, &payload[4..]))
+    let body = &payload[4..];
+    let pad = usize::from(payload[3] & 0b11);
+    if pad == 0 {
+        return Ok(Body {
+            endian,
+            bytes: body,
+            exact: false,
+        });
+    }
+    let bytes = if payload.len() % 4 == 0 {
+        body.len()
+            .checked_sub(pad)
+            .map(|n| &body[..n])
+            .ok_or_else(|| {
+                RosError::Payload(format!(
+                    "{pad} padding byte(s) announced after a body of {} byte(s)",
+                    body.len()
+                ))
+            })?
+    } else if (payload.len() + pad) % 4 == 0 {
+        body
+    } else {
+        return Err(RosError::Payload(format!(
+            "{pad} padding byte(s) announced, but a payload of {} bytes needs {}; \
+             accepted the padding to the next multiple of 4",
+            payload.len(),
+            (4 - payload.len() % 4) % 4
+        )));
+    };
+    Ok(Body {
+        endian,
+        bytes,
+        exact: true,
+    })
 }
 
 /// The CDR payload of a message: [`CDR_LE_HEADER`] then the little-endian
@@ -60,25 +111,29 @@ pub fn to_cdr_payload<T: Serialize>(value: &T) -> RosResult<Vec<u8>> {
 }
 
 /// A message from its CDR payload (either byte order). Fails on a missing or
-/// unknown encapsulation header, a body that does not decode as `T`, or more
-/// than 3 bytes left over after it (a sign of a type mismatch).
+/// unknown encapsulation header, a body that does not decode as `T`, or bytes left over
+/// after it (more than 3 when the padding is not announced: a sign of a type mismatch).
 pub fn from_cdr_payload<T: DeserializeOwned>(payload: &[u8]) -> RosResult<T> {
-    let (endian, body) = split_payload(payload)?;
-    let (value, used) = match endian {
-        Endian::Little => cdr_encoding::from_bytes::<T, LittleEndian>(body),
-        Endian::Big => cdr_encoding::from_bytes::<T, BigEndian>(body),
+    let body = split_payload(payload)?;
+    let (value, used) = match body.endian {
+        Endian::Little => cdr_encoding::from_bytes::<T, LittleEndian>(body.bytes),
+        Endian::Big => cdr_encoding::from_bytes::<T, BigEndian>(body.bytes),
     }
     .map_err(|e| RosError::Cdr(e.to_string()))?;
-    check_trailing(body.len(), used).map_err(RosError::Cdr)?;
+    check_trailing(&body, used).map_err(RosError::Cdr)?;
     Ok(value)
 }
 
-/// Checks that at most [`MAX_TRAILING_PADDING`] bytes follow a body of `used` bytes.
-pub(crate) fn check_trailing(len: usize, used: usize) -> Result<(), String> {
-    if len - used > MAX_TRAILING_PADDING {
+/// Checks that the message of `used` bytes ends the body: exactly when the padding was
+/// announced, else with at most [`MAX_TRAILING_PADDING`] bytes after it.
+pub(crate) fn check_trailing(body: &Body<'_>, used: usize) -> Result<(), String> {
+    let left = body.bytes.len() - used;
+    let allowed = if body.exact { 0 } else { MAX_TRAILING_PADDING };
+    if left > allowed {
         Err(format!(
-            "{} byte(s) left after the message ({used} of {len} used); accepted at most {MAX_TRAILING_PADDING} bytes of padding",
-            len - used
+            "{left} byte(s) left after the message ({used} of {} used); accepted at most \
+             {allowed} byte(s) of padding",
+            body.bytes.len()
         ))
     } else {
         Ok(())

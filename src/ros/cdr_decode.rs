@@ -18,12 +18,12 @@ use super::{RosError, RosResult, Value};
 
 /// Decodes a payload (4-byte encapsulation header, CDR_LE or CDR_BE, then the
 /// body) of `type_name` (`pkg/Type` or `pkg/msg/Type`, defined in `set`).
-/// Fails if the payload is shorter than the type needs or more than 3 bytes
-/// (padding) are left over.
+/// Fails if the payload is shorter than the type needs or bytes are left over (more than
+/// 3 of unannounced padding; any beyond announced padding, see [`split_payload`]).
 pub fn decode_payload(set: &MsgSet, type_name: &str, payload: &[u8]) -> RosResult<Value> {
-    let (endian, body) = split_payload(payload)?;
-    let (value, used) = decode_body(set, type_name, body, endian)?;
-    check_trailing(body.len(), used).map_err(|reason| RosError::Decode {
+    let body = split_payload(payload)?;
+    let (value, used) = decode_body(set, type_name, body.bytes, body.endian)?;
+    check_trailing(&body, used).map_err(|reason| RosError::Decode {
         type_name: type_name.to_owned(),
         offset: used,
         reason,

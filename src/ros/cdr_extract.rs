@@ -145,9 +145,9 @@ impl Extractor {
     /// Appends the values of every path in `payload` (encapsulation header,
     /// then the CDR body) to `out[slot]` (`out` has one vector per path).
     pub fn extract(&self, payload: &[u8], out: &mut [Vec<f64>]) -> RosResult<()> {
-        let (endian, body) = split_payload(payload)?;
+        let body = split_payload(payload)?;
         let mut w = Walker {
-            cur: Cursor::new(&self.type_name, body, endian == Endian::Little),
+            cur: Cursor::new(&self.type_name, body.bytes, body.endian == Endian::Little),
         };
         w.message_plan(&self.set, &self.root, out)
     }

@@ -416,3 +416,89 @@ fn type_names_times_and_values() {
         Err(RosError::Value(_))
     ));
 }
+
+/// `payload` padded as an XTypes 1.3 writer (Cyclone DDS) sends it: zeros up to the next
+/// multiple of 4 bytes, their count in the low 2 bits of the options' second byte
+/// (XTypes 1.3 §7.6.3.1.2).
+fn xtypes_padded(payload: &[u8]) -> Vec<u8> {
+    let mut p = payload.to_vec();
+    let pad = (4 - p.len() % 4) % 4;
+    p.extend(std::iter::repeat_n(0u8, pad));
+    p[3] = pad as u8;
+    p
+}
+
+#[test]
+fn a_message_cut_short_and_zero_padded_is_rejected_by_its_padding_bits() {
+    let state = ShaftState {
+        header: Header::new(Time { sec: 5, nanosec: 6 }, "ab"),
+        speed_rpm: 1.5,
+        torque_nm: -2.0,
+    };
+    let good = to_cdr_payload(&state).expect("payload");
+    assert_eq!(good.len() % 4, 0);
+    let name = "gearnoise_msgs/ShaftState";
+    for cut in 1..=3 {
+        // The last `cut` bytes of torque_nm lost, the rest padded: without the padding
+        // bits these bytes decode as a tiny torque (e.g. 3.3e-312 N·m).
+        let bad = xtypes_padded(&good[..good.len() - cut]);
+        assert_eq!(bad.len(), good.len(), "same length as the valid message");
+        assert!(
+            from_cdr_payload::<ShaftState>(&bad).is_err(),
+            "cut by {cut} accepted as {:?}",
+            from_cdr_payload::<ShaftState>(&bad)
+        );
+        assert!(decode_payload(set(), name, &bad).is_err(), "cut by {cut}");
+    }
+    // The valid message says 0 padding bytes: accepted, as before.
+    assert_eq!(
+        from_cdr_payload::<ShaftState>(&xtypes_padded(&good)).unwrap(),
+        state
+    );
+}
+
+#[test]
+fn valid_padding_is_accepted_whether_announced_or_not() {
+    // A Header with frame_id "ab" ends at body byte 15: one byte of padding.
+    let header = Header::new(Time { sec: 5, nanosec: 6 }, "ab");
+    let exact = to_cdr_payload(&header).expect("payload");
+    assert_eq!(exact.len(), 4 + 15);
+    let name = "std_msgs/Header";
+    let padded = xtypes_padded(&exact);
+    assert_eq!(padded[3], 1);
+    assert_eq!(from_cdr_payload::<Header>(&padded).unwrap(), header);
+    assert!(decode_payload(set(), name, &padded).is_ok());
+    // Announced but not appended (the stored payload ends at the data).
+    let mut announced = exact.clone();
+    announced[3] = 1;
+    assert_eq!(from_cdr_payload::<Header>(&announced).unwrap(), header);
+    // Not announced (options 0, as RTPS 2.3 writers and RustDDS send): up to 3 bytes.
+    let mut legacy = exact.clone();
+    legacy.push(0);
+    assert_eq!(from_cdr_payload::<Header>(&legacy).unwrap(), header);
+    // The NUL of "ab" cut and padded: the string no longer fits.
+    let cut = xtypes_padded(&exact[..exact.len() - 1]);
+    assert!(from_cdr_payload::<Header>(&cut).is_err());
+    assert!(decode_payload(set(), name, &cut).is_err());
+    // Padding bits that contradict the length (2 + 15 is not a multiple of 4), or
+    // announce more padding than there is body.
+    let mut wrong = exact.clone();
+    wrong[3] = 2;
+    assert!(matches!(
+        from_cdr_payload::<Header>(&wrong),
+        Err(RosError::Payload(_))
+    ));
+    assert!(matches!(
+        decode_payload(set(), name, &wrong),
+        Err(RosError::Payload(_))
+    ));
+    assert!(matches!(
+        from_cdr_payload::<Header>(&[0, 1, 0, 3]),
+        Err(RosError::Payload(_))
+    ));
+    // Announced padding followed by more bytes than announced: not the declared size.
+    let mut extra = padded.clone();
+    extra.extend([0; 4]);
+    extra[3] = 1;
+    assert!(from_cdr_payload::<Header>(&extra).is_err());
+}

@@ -8,6 +8,7 @@
 mod common;
 
 mod compare;
+mod malformed;
 mod outputs;
 mod recording;
 mod ros;
