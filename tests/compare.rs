@@ -9,6 +9,10 @@ mod common;
 mod epoch;
 #[path = "compare/extract.rs"]
 mod extract;
+#[path = "compare/known.rs"]
+mod known;
+#[path = "compare/known_answers.rs"]
+mod known_answers;
 
 use gearnoise::compare::synthetic::{self, BagStyle, MeasuredTopic, Plateau};
 use gearnoise::config::ParamSet;

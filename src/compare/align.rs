@@ -1,8 +1,10 @@
 //! Time offset between the measured and the predicted stream by
-//! cross-correlation (FFT), refined to a fraction of a sample by a parabola
-//! through the peak. Periodic streams (constant speed) correlate equally a
-//! mesh period apart; among peaks within 1 % of the highest the smallest
-//! delay is taken.
+//! cross-correlation (FFT), refined to a fraction of a sample on the
+//! band-limited interpolation of the correlation (its spectrum evaluated at
+//! a fractional lag, Newton steps to where its slope vanishes). Periodic
+//! streams (constant speed) correlate almost equally a mesh period apart:
+//! among the refined peaks within 1 % of the highest the smallest delay is
+//! taken.
 
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
@@ -121,31 +123,11 @@ pub fn estimate_delay(
     for (x, y) in a.iter_mut().zip(&b) {
         *x *= y.conj();
     }
+    let spectrum = a.clone();
     inv.process(&mut a);
     // r[k] = Σ_i q[i + k] p[i], k = 0..=2·lag_max ↔ lag k − lag_max.
     let r: Vec<f64> = a[..=2 * lag_max].iter().map(|c| c.re / n as f64).collect();
-    let top = r.iter().copied().fold(f64::MIN, f64::max);
-    // Periodic streams correlate as well a whole period apart: among the
-    // peaks within 1 % of the highest, the smallest delay wins.
-    let k = (0..r.len())
-        .filter(|&k| {
-            r[k] >= top - 0.01 * top.abs()
-                && (k == 0 || r[k] >= r[k - 1])
-                && (k + 1 == r.len() || r[k] >= r[k + 1])
-        })
-        .min_by_key(|&k| k.abs_diff(lag_max))
-        .unwrap_or(lag_max);
-    let frac = if k > 0 && k + 1 < r.len() {
-        let (y0, y1, y2) = (r[k - 1], r[k], r[k + 1]);
-        let den = y0 - 2.0 * y1 + y2;
-        if den < 0.0 {
-            (0.5 * (y0 - y2) / den).clamp(-0.5, 0.5)
-        } else {
-            0.0
-        }
-    } else {
-        0.0
-    };
+    let (k, peak) = pick_peak(&r, &spectrum, lag_max);
     let energy = |v: &[f64]| v.iter().map(|x| clean(*x).powi(2)).sum::<f64>();
     let ep = energy(&p);
     let eq = energy(&q[k..k + m]);
@@ -154,10 +136,84 @@ pub fn estimate_delay(
     } else {
         0.0
     };
-    let delay_samples = k as f64 - lag_max as f64 + frac;
+    let delay_samples = peak - lag_max as f64;
     Ok(Alignment {
         delay_s: delay_samples / fs,
         delay_samples,
         correlation,
     })
+}
+
+/// The correlation r(τ) at a fractional lag τ (samples) and its first two
+/// derivatives, from the cross-spectrum `c` (length n) of which r[k] is the
+/// inverse DFT / n: the band-limited interpolation of r[k].
+fn correlation_at(c: &[Complex<f64>], tau: f64) -> (f64, f64, f64) {
+    let n = c.len();
+    let step = std::f64::consts::TAU / n as f64;
+    let (mut r, mut d1, mut d2) = (0.0, 0.0, 0.0);
+    for (j, cj) in c.iter().enumerate() {
+        // Signed frequency index: the upper half are negative frequencies.
+        let f = if 2 * j < n {
+            j as f64
+        } else {
+            j as f64 - n as f64
+        };
+        let w = f * step;
+        let v = cj * Complex::from_polar(1.0, w * tau);
+        r += v.re;
+        d1 -= v.im * w;
+        d2 -= v.re * w * w;
+    }
+    let scale = 1.0 / n as f64;
+    (r * scale, d1 * scale, d2 * scale)
+}
+
+/// The peak of the interpolated correlation near the local maximum `k` of
+/// r: (lag, value), from Newton steps kept within ±1 sample of `k`.
+fn refine(r: &[f64], c: &[Complex<f64>], k: usize) -> (f64, f64) {
+    let mut tau = k as f64;
+    if k > 0 && k + 1 < r.len() {
+        let den = r[k - 1] - 2.0 * r[k] + r[k + 1];
+        if den < 0.0 {
+            tau += (0.5 * (r[k - 1] - r[k + 1]) / den).clamp(-0.5, 0.5);
+        }
+    }
+    for _ in 0..4 {
+        let (_, d1, d2) = correlation_at(c, tau);
+        if d2 >= 0.0 {
+            break;
+        }
+        tau = (tau - d1 / d2).clamp(k as f64 - 1.0, k as f64 + 1.0);
+    }
+    (tau, correlation_at(c, tau).0)
+}
+
+/// At most this many peaks are refined when looking for the smallest delay.
+const MAX_REFINED: usize = 32;
+
+/// The correlation peak taken (index into `r` and refined lag): the highest
+/// refined peak, or the one of smallest |lag − `lag_max`| whose refined value
+/// is within 1 % of it (periodic streams). Candidates are local maxima of r
+/// above half its top (sampling can lower a peak by up to that much).
+fn pick_peak(r: &[f64], c: &[Complex<f64>], lag_max: usize) -> (usize, f64) {
+    let top_k = (0..r.len())
+        .max_by(|&a, &b| r[a].total_cmp(&r[b]))
+        .unwrap_or(lag_max);
+    let (top_tau, top) = refine(r, c, top_k);
+    let mut near: Vec<usize> = (0..r.len())
+        .filter(|&k| {
+            r[k] >= 0.5 * r[top_k]
+                && (k == 0 || r[k] >= r[k - 1])
+                && (k + 1 == r.len() || r[k] >= r[k + 1])
+                && k.abs_diff(lag_max) < top_k.abs_diff(lag_max)
+        })
+        .collect();
+    near.sort_by_key(|&k| k.abs_diff(lag_max));
+    for &k in near.iter().take(MAX_REFINED) {
+        let (tau, value) = refine(r, c, k);
+        if value >= top - 0.01 * top.abs() {
+            return (k, tau);
+        }
+    }
+    (top_k, top_tau)
 }

@@ -7,6 +7,7 @@
 //! known answers for tests, benchmarks and the `bags/` fixture.
 
 pub mod align;
+pub mod blocks;
 pub mod live;
 pub mod order;
 pub mod plots;

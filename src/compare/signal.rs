@@ -4,8 +4,9 @@
 //! it has no header); a numeric array gives a block of samples, the first at
 //! the stamp, spaced by the block's sample-rate field (`sample_rate_hz` when
 //! the type has one) or by a given sample rate; blocks without a header are
-//! placed by [`BlockCount`] (ending at their log time, then by the count of
-//! samples).
+//! placed by [`super::blocks::place`] (ending at their log time, then by
+//! the count of samples, with lost blocks and restarts found from all the log
+//! times; the node, which cannot look ahead, uses [`BlockCount`]).
 //!
 //! Time base: stamps and log times stay integer nanoseconds until a stream
 //! becomes a [`Signal`]; sample indices come from integer differences of
@@ -16,6 +17,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use super::blocks::Received;
 use super::CompareError;
 use crate::recording::BagReader;
 use crate::ros::{Extractor, MsgSet, Shape};
@@ -85,6 +87,10 @@ pub struct RawStream {
     pub pieces: Vec<(i64, Option<f64>, usize, usize)>,
     /// Every value, already scaled.
     pub values: Vec<f64>,
+    /// Headerless blocks inferred lost between received ones.
+    pub lost_blocks: u64,
+    /// Restarts of the count of a headerless stream.
+    pub restarts: usize,
 }
 
 /// Uniformly sampled signal, m/s².
@@ -379,7 +385,8 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
             ..RawStream::default()
         })
         .collect();
-    let mut counts = vec![BlockCount::default(); requests.len()];
+    // Headerless blocks per stream: (piece index, as received), placed at the end.
+    let mut headerless: Vec<Vec<(usize, Received)>> = vec![Vec::new(); requests.len()];
     for msg in reader.messages() {
         let msg = msg.map_err(CompareError::Bag)?;
         let Some(topic_jobs) = jobs.get_mut(&msg.topic.topic) else {
@@ -390,7 +397,17 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
             let received = log_time_ns(msg.log_time);
             let stamp = match (piece.stamp, piece.rate) {
                 (Some(s), _) => s,
-                (None, Some(fs)) => counts[*slot].start(received, piece.values.len(), fs),
+                (None, Some(fs)) => {
+                    headerless[*slot].push((
+                        out[*slot].pieces.len(),
+                        Received {
+                            received_ns: received,
+                            samples: piece.values.len(),
+                            fs,
+                        },
+                    ));
+                    received
+                }
                 (None, None) => received,
             };
             let stream = &mut out[*slot];
@@ -400,6 +417,15 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
                 .pieces
                 .push((stamp, piece.rate, start, piece.values.len()));
         }
+    }
+    for (stream, blocks) in out.iter_mut().zip(&headerless) {
+        let received: Vec<Received> = blocks.iter().map(|b| b.1).collect();
+        let placed = super::blocks::place(&received);
+        for ((piece, _), start) in blocks.iter().zip(placed.starts) {
+            stream.pieces[*piece].0 = start;
+        }
+        stream.lost_blocks = placed.lost_blocks;
+        stream.restarts = placed.restarts;
     }
     for (stream, req) in out.iter().zip(requests) {
         if stream.values.is_empty() {
@@ -438,6 +464,24 @@ pub fn fill_short_gaps(samples: &mut [f64], max: usize) {
     }
 }
 
+/// The sample period (ns) of stamps `pieces` (sorted) whose median spacing
+/// is `median` ns: refined over spans growing 1000-fold, each counted in
+/// whole periods of the previous estimate (ns stamps round a non-integer
+/// period either way; the count stays exact while span × error < ½ period).
+fn refined_period(pieces: &[(i64, Option<f64>, usize, usize)], median: f64) -> f64 {
+    let mut period = median;
+    let mut j = 0;
+    while j + 1 < pieces.len() {
+        j = (j.max(1) * 1000).min(pieces.len() - 1);
+        let span = (pieces[j].0 - pieces[0].0) as f64;
+        let steps = (span / period).round();
+        if steps >= 1.0 {
+            period = span / steps;
+        }
+    }
+    period
+}
+
 impl RawStream {
     /// The first stamp, ns (None without samples).
     pub fn first_ns(&self) -> Option<i64> {
@@ -460,7 +504,9 @@ impl RawStream {
                 dt.retain(|d| *d > 0);
                 dt.sort_unstable();
                 match dt.get(dt.len() / 2) {
-                    Some(&d) => 1e9 / d as f64,
+                    // The median spacing, refined over the whole span (ns
+                    // stamps round a non-integer period either way).
+                    Some(&d) => 1e9 / refined_period(&pieces, d as f64),
                     None => {
                         return Err(CompareError::Signal {
                             stream: self.name.clone(),
