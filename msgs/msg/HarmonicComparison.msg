@@ -1,7 +1,7 @@
 # A measured accelerometer stream against the virtual sensor's prediction at
 # the mesh harmonics, from order tracking over the same window of whole pinion
-# revolutions (MODEL.md §8). Levels are of single-sided peak amplitudes,
-# 20 log10(A / 1 µm/s²).
+# revolutions (MODEL.md §8). Levels are rms levels re 1 µm/s² (ISO 1683) of
+# each harmonic's single-sided peak amplitude A: 20 log10(A / √2 / 1 µm/s²).
 
 # Stamp: time at the end of the order-tracking window; frame_id: the gearbox frame.
 std_msgs/Header header
@@ -19,9 +19,9 @@ float64 delay_s
 
 # Harmonic number n of each entry (1 = mesh frequency), dimensionless; the arrays below have its length.
 uint32[] order
-# Measured level per harmonic, dB re 1 µm/s² (−inf for zero amplitude).
+# Measured rms level per harmonic, dB re 1 µm/s² (−inf for zero amplitude).
 float64[] measured_db
-# Predicted level per harmonic, dB re 1 µm/s².
+# Predicted rms level per harmonic, dB re 1 µm/s².
 float64[] predicted_db
 # Difference measured − predicted per harmonic, dB.
 float64[] difference_db

@@ -143,7 +143,8 @@ fn table(r: &AnalysisReport, reference: Option<&AnalysisReport>) -> String {
         s.push_str(&line(h, h.n.unwrap_or(0).to_string()));
     }
     s.push_str(
-        "(accelerations in m/s², single-sided peak amplitudes; L_px, L_py: sound pressure \
+        "(accelerations a in m/s² and bearing forces F in N: single-sided peak amplitudes; \
+         L_px, L_py: rms sound pressure \
          levels at the casing, dB re 20 µPa; L_x±y: the total level's range over the unknown \
          phase between the two paths, 10 log10((p_x² − p_y²)/p_ref²) to \
          10 log10((p_x² + p_y²)/p_ref²))\n",

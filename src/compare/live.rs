@@ -6,7 +6,7 @@
 
 use std::collections::VecDeque;
 
-use super::report::REF_M_S2;
+use super::report::rms_level_db;
 use crate::pipeline::{OrderTracker, PhaseSample, VibrationData};
 use crate::ros::messages::{HarmonicComparison, Header, Time};
 
@@ -132,7 +132,7 @@ impl LiveComparison {
         let m = self.measured.mesh_harmonics(self.harmonics)?;
         let p = self.predicted.mesh_harmonics(self.harmonics)?;
         let last = self.refs.back()?;
-        let db = |a: f64| 20.0 * (a / REF_M_S2).log10();
+        let db = rms_level_db;
         let measured_db: Vec<f64> = m.iter().map(|c| db(c[0].norm())).collect();
         let predicted_db: Vec<f64> = p.iter().map(|c| db(c[0].norm())).collect();
         let difference_db: Vec<f64> = measured_db

@@ -25,7 +25,7 @@ pub fn write_plots(report: &CompareReport, dir: &Path) -> Result<Vec<PathBuf>> {
         dir.join("order_spectrum"),
         "Order spectrum, averaged over the run",
         "pinion shaft order",
-        "level (dB re 1 µm/s²)",
+        "rms level (dB re 1 µm/s²)",
         &[
             Series::new("measured", spectrum(&s.measured_db)),
             Series::new("predicted", spectrum(&s.predicted_db)),
@@ -54,7 +54,7 @@ pub fn write_plots(report: &CompareReport, dir: &Path) -> Result<Vec<PathBuf>> {
         dir.join("order_tracks"),
         "Mesh-harmonic order tracks",
         "pinion speed (rpm)",
-        "level (dB re 1 µm/s²)",
+        "rms level (dB re 1 µm/s²)",
         &tracks,
     )?);
     let cells: Vec<(f64, f64, f64)> = report

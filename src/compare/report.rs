@@ -3,9 +3,10 @@
 //! difference, overall metrics, the averaged order spectra and the order
 //! tracks; as a table, JSON (`docs/compare-json.md`) and CSV.
 //!
-//! Levels are of the single-sided peak amplitude A (m/s²) in dB re 1 µm/s²,
-//! 20 log10(A / 1e-6); over several windows the amplitudes are averaged in
-//! energy, L = 10 log10(mean A² / 1e-12). A difference is measured − predicted.
+//! Levels are rms levels re 1 µm/s² (ISO 1683) of a harmonic of single-sided
+//! peak amplitude A (m/s²): L = 20 log10(A / √2 / 1e-6); over several windows
+//! the amplitudes are averaged in energy, L = 10 log10(mean A² / 2 / 1e-12).
+//! A difference is measured − predicted.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -17,8 +18,13 @@ use super::align::Alignment;
 use super::order::{OrderAnalysis, Window};
 use super::CompareOptions;
 
-/// Reference amplitude of the levels, m/s².
+/// Reference of the levels, m/s² rms (ISO 1683).
 pub const REF_M_S2: f64 = 1e-6;
+
+/// The rms level (dB re 1 µm/s²) of a harmonic of peak amplitude `a` m/s².
+pub fn rms_level_db(a: f64) -> f64 {
+    20.0 * (a / std::f64::consts::SQRT_2 / REF_M_S2).log10()
+}
 
 /// Widths of the operating-segment bins.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -38,13 +44,13 @@ impl Default for SegmentBins {
     }
 }
 
-/// Level (dB re 1 µm/s²) of the energy mean of amplitudes (m/s²).
+/// The rms level (dB re 1 µm/s²) of the energy mean of peak amplitudes (m/s²).
 pub fn level_db(amplitudes: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = amplitudes.fold((0.0, 0usize), |(s, n), a| (s + a * a, n + 1));
     if n == 0 {
         return f64::NAN;
     }
-    10.0 * (sum / n as f64 / (REF_M_S2 * REF_M_S2)).log10()
+    10.0 * (sum / n as f64 / 2.0 / (REF_M_S2 * REF_M_S2)).log10()
 }
 
 /// Pearson correlation of two equally long series (NaN if degenerate).
@@ -235,7 +241,7 @@ impl CompareReport {
         let h = options.order.harmonics;
         let bins = options.bins;
         let all: Vec<&Window> = analysis.windows.iter().collect();
-        let db = |a: f64| 20.0 * (a / REF_M_S2).log10();
+        let db = rms_level_db;
         let tracks: Vec<TrackPoint> = all
             .iter()
             .map(|w| TrackPoint {
@@ -411,7 +417,7 @@ impl CompareReport {
         );
         let _ = writeln!(
             out,
-            "levels: dB re 1 µm/s² (peak amplitude); diff = measured − predicted"
+            "levels: rms, dB re 1 µm/s² (ISO 1683); diff = measured − predicted"
         );
         let _ = writeln!(
             out,

@@ -384,8 +384,9 @@ pub struct HarmonicSpl {
 }
 
 /// `gearnoise_msgs/HarmonicComparison`: a measured stream against the
-/// prediction at the mesh harmonics over one order-tracking window; levels of
-/// peak amplitudes in dB re 1 µm/s². The four arrays have one entry per harmonic.
+/// prediction at the mesh harmonics over one order-tracking window; rms
+/// levels in dB re 1 µm/s² (ISO 1683) of the harmonics' peak amplitudes. The
+/// four arrays have one entry per harmonic.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct HarmonicComparison {
     /// Stamp at the end of the window; the gearbox frame.
@@ -402,9 +403,9 @@ pub struct HarmonicComparison {
     pub delay_s: f64,
     /// Harmonic number of each entry (1 = mesh frequency).
     pub order: Vec<u32>,
-    /// Measured level per harmonic, dB re 1 µm/s².
+    /// Measured rms level per harmonic, dB re 1 µm/s².
     pub measured_db: Vec<f64>,
-    /// Predicted level per harmonic, dB re 1 µm/s².
+    /// Predicted rms level per harmonic, dB re 1 µm/s².
     pub predicted_db: Vec<f64>,
     /// measured − predicted per harmonic, dB.
     pub difference_db: Vec<f64>,

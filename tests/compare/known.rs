@@ -77,7 +77,7 @@ pub struct Case {
 /// Pinion teeth of the preset.
 const TEETH: f64 = 28.0;
 /// Harmonic amplitudes, m/s², and phases, rad, of the prediction.
-const HARMONICS: [(f64, f64); 5] = [(1.0, 0.0), (0.5, 1.0), (0.3, 2.0), (0.2, 3.0), (0.1, 4.0)];
+pub const HARMONICS: [(f64, f64); 5] = [(1.0, 0.0), (0.5, 1.0), (0.3, 2.0), (0.2, 3.0), (0.1, 4.0)];
 /// 2026-01-01T00:00:00Z, ns.
 pub const EPOCH_2026: i64 = 1_767_225_600_000_000_000;
 

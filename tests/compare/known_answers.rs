@@ -6,7 +6,7 @@
 
 use super::common::cli::run;
 use super::epoch::assert_levels;
-use super::known::{Case, Shape, Speed};
+use super::known::{Case, Shape, Speed, HARMONICS};
 use serde_json::Value as Json;
 
 /// Runs `case` and checks its known answer; returns the report.
@@ -130,4 +130,74 @@ fn a_long_headerless_stream_at_2026_epoch_stays_exact() {
     case.windows = 480;
     case.delay = 2.75;
     check(&case, 0.01);
+}
+
+/// Levels are rms re 1 µm/s² (ISO 1683): the prediction's harmonic n of
+/// peak amplitude A_n reads 20·log10(A_n / √2 / 1e-6), in the report's
+/// harmonics, every window and the order spectrum; the measured one g·A_n.
+#[test]
+fn levels_are_rms_re_one_micrometre_per_second_squared() {
+    let case = Case::new(Shape::F64Blocks, 51_200.0);
+    let report = check(&case, 0.01);
+    let rms_db = |a: f64| 20.0 * (a / std::f64::consts::SQRT_2 / 1e-6).log10();
+    let close = |got: &Json, want: f64, what: &str| {
+        let got = got.as_f64().unwrap();
+        assert!((got - want).abs() < 0.01, "{what}: {got} dB, want {want}");
+    };
+    for (n, &(a, _)) in HARMONICS.iter().enumerate() {
+        let h = &report["harmonics"][n];
+        close(&h["predicted_db"], rms_db(a), "predicted");
+        close(&h["measured_db"], rms_db(case.gain * a), "measured");
+        for t in report["tracks"].as_array().unwrap() {
+            close(&t["predicted_db"][n], rms_db(a), "window");
+        }
+        let order = (n + 1) * 28;
+        close(
+            &report["order_spectrum"]["predicted_db"][order - 1],
+            rms_db(a),
+            "order spectrum",
+        );
+    }
+    // The table says so.
+    let bag_dir = tempfile::tempdir().unwrap();
+    let bag = case.write(bag_dir.path());
+    let mut args = case.args(&bag);
+    args.pop();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let text = String::from_utf8(run(&args).stdout).unwrap();
+    assert!(text.contains("rms, dB re 1 µm/s²"), "{text}");
+}
+
+/// The live comparison's levels are rms too: a pure sine of peak amplitude
+/// 2 m/s² at the mesh frequency reads 20·log10(2 / √2 / 1e-6) = 123.01 dB.
+#[test]
+fn live_comparison_levels_are_rms() {
+    use gearnoise::compare::LiveComparison;
+    use gearnoise::pipeline::VibrationData;
+    let (fs, n, rpm) = (51_200.0, 512, 3000.0);
+    let mesh_hz = 28.0 * rpm / 60.0;
+    let mut live = LiveComparison::new(28, 10, 2, 0, 0.0);
+    for k in 0..40 {
+        let t0 = (k * n) as f64 / fs;
+        let sine: Vec<f64> = (0..n)
+            .map(|i| 2.0 * (std::f64::consts::TAU * mesh_hz * (t0 + i as f64 / fs)).cos())
+            .collect();
+        let block = VibrationData {
+            start_time: t0,
+            sample_rate_hz: fs,
+            mesh_phase: mesh_hz * t0,
+            speed_rpm: rpm,
+            torque_nm: 45.2,
+            accel: [sine.clone(), sine.clone(), sine.clone(), sine.clone()],
+            bearing_force: Default::default(),
+            dte_um: Vec::new(),
+        };
+        live.push_predicted(&block);
+        live.push_measured(t0, fs, &sine);
+    }
+    let c = live.comparison().expect("a window");
+    let want = 20.0 * (2.0 / std::f64::consts::SQRT_2 / 1e-6f64).log10();
+    for db in [c.measured_db[0], c.predicted_db[0]] {
+        assert!((db - want).abs() < 0.01, "{db} dB, want {want}");
+    }
 }
