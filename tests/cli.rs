@@ -447,8 +447,8 @@ fn compare_options_out_of_range_name_the_range() {
         base.iter().copied().chain(extra.iter().copied()).collect()
     };
     let cases: &[(&[&str], &[&str])] = &[
-        (&["--max-delay", "-1"], &["--max-delay -1", "≥ 0"]),
-        (&["--max-delay=nan"], &["--max-delay NaN", "≥ 0"]),
+        (&["--max-delay", "-1"], &["--max-delay -1", "[0, 10] s"]),
+        (&["--max-delay=nan"], &["--max-delay NaN", "[0, 10] s"]),
         (&["--harmonics", "0"], &["--harmonics 0", "[1, 200]"]),
         (&["--harmonics", "-3"], &["--harmonics -3", "[1, 200]"]),
         (&["--revolutions", "0"], &["--revolutions 0", "[1, 1000]"]),
@@ -456,7 +456,7 @@ fn compare_options_out_of_range_name_the_range() {
             &["--revolutions", "1001"],
             &["--revolutions 1001", "[1, 1000]"],
         ),
-        (&["--speed-bin", "-5"], &["--speed-bin -5", "positive"]),
+        (&["--speed-bin", "-5"], &["--speed-bin -5", "[1, 1e5] rpm"]),
     ];
     for (extra, mentions) in cases {
         rejected(&with(extra), mentions);

@@ -4,6 +4,8 @@
 
 #[path = "compare/bad_input.rs"]
 mod bad_input;
+#[path = "compare/cli_output.rs"]
+mod cli_output;
 mod common;
 #[path = "compare/epoch.rs"]
 mod epoch;
@@ -299,6 +301,15 @@ fn the_compare_fixture_matches_its_generator() {
         stored == messages_of(&fresh),
         "bags/compare_demo differs from its generator: {REGENERATE}"
     );
+    // It records the parameters its prediction was made with.
+    let record = |p: &std::path::Path| {
+        let reader = gearnoise::recording::BagReader::open(p).unwrap();
+        reader
+            .metadata_record(gearnoise::session::recorded_params::PARAMETERS_RECORD)
+            .cloned()
+    };
+    let stored_params = record(&fixture_dir()).expect("bags/compare_demo records its parameters");
+    assert_eq!(Some(stored_params), record(&fresh), "{REGENERATE}");
     let size: u64 = std::fs::read_dir(fixture_dir())
         .unwrap()
         .map(|e| e.unwrap().metadata().unwrap().len())

@@ -177,7 +177,8 @@ fn a_replay_runs_on_the_parameters_the_run_was_recorded_with() {
         "the printed parameter file differs"
     );
     // A bag made elsewhere holds none: one line, exit code 2.
-    let o = gearnoise(&["params", "--bag", "bags/compare_demo"]);
+    let (_dir, elsewhere) = tmp_bag_without_parameters();
+    let o = gearnoise(&["params", "--bag", s(&elsewhere)]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("holds no recorded parameters"), "{err}");
@@ -587,4 +588,27 @@ fn the_replay_benchmark_reports_the_builds_and_their_time() {
         "{coarse}"
     );
     assert!(coarse.contains("100 propagators built in"), "{coarse}");
+}
+
+/// A bag written without a parameter record (as another recorder would):
+/// one ShaftState message.
+fn tmp_bag_without_parameters() -> (tempfile::TempDir, std::path::PathBuf) {
+    use gearnoise::recording::{BagWriter, TopicSpec, WriterOptions};
+    use gearnoise::ros::{ros2msg_schema, to_cdr_payload, ShaftState};
+    let dir = tempfile::tempdir().unwrap();
+    let bag = dir.path().join("elsewhere");
+    let mut w = BagWriter::create(&bag, WriterOptions::default()).unwrap();
+    let ty = "gearnoise_msgs/msg/ShaftState";
+    let t = w
+        .add_topic(&TopicSpec {
+            topic: "/drive/shaft_state".into(),
+            type_name: ty.into(),
+            schema_text: ros2msg_schema(ty).unwrap(),
+            qos_profiles: String::new(),
+        })
+        .unwrap();
+    let payload = to_cdr_payload(&ShaftState::default()).unwrap();
+    w.write(t, 1, 1, &payload).unwrap();
+    w.finish().unwrap();
+    (dir, bag)
 }

@@ -1,7 +1,7 @@
 //! `gearnoise compare`: a recorded run's measured accelerometer stream
 //! against the prediction, per mesh harmonic and operating segment.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
@@ -17,8 +17,8 @@ use crate::compare::{
 pub struct CompareArgs {
     #[command(flatten)]
     config: RecordedConfigArgs,
-    /// The recorded run: a bag directory or an .mcap file.
-    input: PathBuf,
+    /// The recorded run: a bag directory or an .mcap file (also right after a bare --replay).
+    input: Option<PathBuf>,
     /// Measured stream, TOPIC:FIELD (e.g. /rig/accel_pinion:linear_acceleration.x).
     #[arg(long, value_name = "TOPIC:FIELD")]
     measured: String,
@@ -27,7 +27,8 @@ pub struct CompareArgs {
     predicted: Option<String>,
     /// Predict by replaying the model on the recorded inputs (with the
     /// parameters recorded in the bag, then --config/--set); FIELD is the
-    /// VibrationBlock array (default accel_px).
+    /// VibrationBlock array (default accel_px). `--replay BAG` with no other
+    /// input reads BAG as the input, not as FIELD.
     #[arg(long, value_name = "FIELD", num_args = 0..=1, default_missing_value = "accel_px")]
     replay: Option<String>,
     /// Unit of the measured values: m/s2 or g.
@@ -106,14 +107,34 @@ fn request(text: &str, scale: f64, sample_rate_hz: Option<f64>) -> Result<Reques
     })
 }
 
-fn options(args: &CompareArgs) -> crate::Result<CompareOptions> {
-    let bag = args.replay.is_some().then_some(args.input.as_path());
-    let (params, _) = args.config.load_for(bag)?;
+/// The bag and the replayed field: `--replay` followed by the bag and no
+/// other input takes the bag as the input (the field is then accel_px).
+fn resolve(args: &CompareArgs) -> crate::Result<(PathBuf, Option<String>)> {
+    match (&args.input, &args.replay) {
+        (Some(input), replay) => Ok((input.clone(), replay.clone())),
+        (None, Some(bag)) => Ok((PathBuf::from(bag), Some(DEFAULT_REPLAY_FIELD.into()))),
+        (None, None) => Err(crate::Error::Unsupported(
+            "compare: the recorded run is missing: accepted `gearnoise compare BAG --measured TOPIC:FIELD`".into(),
+        )),
+    }
+}
+
+/// The replayed field when `--replay` names none.
+const DEFAULT_REPLAY_FIELD: &str = "accel_px";
+
+/// The options, and with `--replay` whether the bag's recorded parameters were used.
+fn options(
+    args: &CompareArgs,
+    input: &Path,
+    replay: Option<&str>,
+) -> crate::Result<(CompareOptions, bool)> {
+    let bag = replay.is_some().then_some(input);
+    let (params, recorded) = args.config.load_for(bag)?;
     let shaft = || -> Result<String, CompareError> {
-        compare::topic_of_type(&args.input, compare::SHAFT_STATE_TYPE)?.ok_or_else(|| {
+        compare::topic_of_type(input, compare::SHAFT_STATE_TYPE)?.ok_or_else(|| {
             CompareError::Speed(format!(
                 "{} has no {} topic; name the speed with --speed TOPIC:FIELD",
-                args.input.display(),
+                input.display(),
                 compare::SHAFT_STATE_TYPE
             ))
         })
@@ -125,7 +146,7 @@ fn options(args: &CompareArgs) -> crate::Result<CompareOptions> {
     let torque = match args.torque.as_deref() {
         Some("none") => None,
         Some(t) => Some(t.to_owned()),
-        None => compare::topic_of_type(&args.input, compare::SHAFT_STATE_TYPE)?
+        None => compare::topic_of_type(input, compare::SHAFT_STATE_TYPE)?
             .map(|t| format!("{t}:torque_nm")),
     };
     for (name, rate) in [
@@ -150,9 +171,9 @@ fn options(args: &CompareArgs) -> crate::Result<CompareOptions> {
             "",
         )?,
     };
-    Ok(CompareOptions {
+    let options = CompareOptions {
         measured: request(&args.measured, scale, args.sample_rate)?,
-        predicted: match &args.replay {
+        predicted: match replay {
             Some(field) => request(&format!("/replay:{field}"), 1.0, None)?,
             None => request(
                 args.predicted
@@ -183,19 +204,37 @@ fn options(args: &CompareArgs) -> crate::Result<CompareOptions> {
             MAX_DELAY_RANGE_S,
             "s (0: no alignment)",
         )?,
-        replay: args.replay.is_some().then_some(params),
-    })
+        replay: replay.is_some().then_some(params),
+    };
+    Ok((options, recorded))
 }
 
 pub fn run(args: &CompareArgs) -> crate::Result<()> {
-    let options = options(args)?;
-    let report = compare::compare(&args.input, &options)?;
+    let (input, replay) = resolve(args)?;
+    let (options, recorded) = options(args, &input, replay.as_deref())?;
+    let report = compare::compare(&input, &options)?;
+    // With --json stdout stays pure JSON: the notes go to stderr.
+    let note = |line: String| {
+        if args.json {
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
+    };
+    if replay.is_some() {
+        note(format!(
+            "parameters: {}",
+            super::replay::parameter_sources(&args.config, recorded)
+        ));
+    }
+    let mut written = Vec::new();
     if let Some(path) = &args.csv {
         std::fs::write(path, report.to_csv())
             .map_err(|e| crate::Error::file("--csv", path.display().to_string(), e))?;
+        written.push(path.clone());
     }
     if let Some(dir) = &args.plots {
-        write_plots(&report, dir)?;
+        written.extend(write_plots(&report, dir)?);
     }
     if args.json {
         println!(
@@ -204,6 +243,9 @@ pub fn run(args: &CompareArgs) -> crate::Result<()> {
         );
     } else {
         print!("{}", report.to_table());
+    }
+    for path in written {
+        note(format!("wrote {}", path.display()));
     }
     Ok(())
 }

@@ -68,7 +68,7 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
 
 /// Where a replay's parameters came from, in the order applied: the recorded
 /// set (or the preset), then each --config file and each --set.
-fn parameter_sources(config: &RecordedConfigArgs, recorded: bool) -> String {
+pub(super) fn parameter_sources(config: &RecordedConfigArgs, recorded: bool) -> String {
     let mut parts = vec![match (recorded, config.no_recorded_parameters) {
         (true, _) => "as recorded in the bag".to_string(),
         (false, true) => format!(

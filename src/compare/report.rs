@@ -411,8 +411,8 @@ impl CompareReport {
         );
         let _ = writeln!(
             out,
-            "delay {:.6} s ({:.2} samples, correlation {:.3}); {} windows of {} revolutions ({} unsteady, {} with gaps skipped)",
-            a.delay_s, a.delay_samples, a.correlation, self.windows, self.revolutions,
+            "delay {:.6} s ({:.2} samples at the predicted {} Hz, correlation {:.3}); {} windows of {} revolutions ({} unsteady, {} with gaps skipped)",
+            a.delay_s, a.delay_samples, self.predicted_sample_rate_hz, a.correlation, self.windows, self.revolutions,
             self.skipped_unsteady, self.skipped_gaps
         );
         let _ = writeln!(

@@ -179,11 +179,28 @@ pub fn write_bag(
     dir: &Path,
     drive: &[DriveSample],
     predicted: &[VibrationData],
+    measured: (&[f64], &MeasuredTopic, f64),
+    style: BagStyle,
+) -> Result<BagSummary> {
+    write_bag_recording(dir, drive, predicted, measured, style, None)
+}
+
+/// [`write_bag`], recording `params` as the parameters the prediction was
+/// made with (the node's parameter record), when given.
+pub fn write_bag_recording(
+    dir: &Path,
+    drive: &[DriveSample],
+    predicted: &[VibrationData],
     (measured, topic, offset_s): (&[f64], &MeasuredTopic, f64),
     style: BagStyle,
+    params: Option<&ParamSet>,
 ) -> Result<BagSummary> {
     let options = WriterOptions {
         compression_level: style.compression_level,
+        metadata_records: params
+            .map(|p| crate::session::recorded_params::parameters_record(p, None))
+            .into_iter()
+            .collect(),
         ..WriterOptions::default()
     };
     let mut w = BagWriter::create(dir, options)?;
@@ -491,8 +508,11 @@ pub fn write_demo_fixture(dir: &Path) -> Result<BagSummary> {
         ..PipelineSettings::default()
     };
     let drive = rig.samples();
-    let reference = ParamSet::nasa_glenn();
-    let mut stiffer = ParamSet::nasa_glenn();
+    // The node's parameters that give these settings, recorded in the bag.
+    let mut reference = ParamSet::nasa_glenn();
+    reference.apply_set("node.sample_rate_hz=25600")?;
+    reference.apply_set("node.block_duration_ms=10")?;
+    let mut stiffer = reference.clone();
     stiffer.apply_set("bearings.pinion.kx_mn_per_m=30")?;
     let predicted = model_blocks(&reference, &drive, rig.duration_s, settings.clone())?;
     let rig_blocks = model_blocks(&stiffer, &drive, rig.duration_s, settings)?;
@@ -503,11 +523,12 @@ pub fn write_demo_fixture(dir: &Path) -> Result<BagSummary> {
         topic: FIXTURE_MEASURED_TOPIC.into(),
         scale: super::G,
     };
-    write_bag(
+    write_bag_recording(
         dir,
         &drive,
         &predicted,
         (&measured, &topic, 0.0),
         BagStyle::default(),
+        Some(&reference),
     )
 }
