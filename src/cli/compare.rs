@@ -213,6 +213,9 @@ pub fn run(args: &CompareArgs) -> crate::Result<()> {
     let (input, replay) = resolve(args)?;
     let (options, recorded) = options(args, &input, replay.as_deref())?;
     let report = compare::compare(&input, &options)?;
+    for w in &report.warnings {
+        eprintln!("gearnoise: warning: {w}");
+    }
     // With --json stdout stays pure JSON: the notes go to stderr.
     let note = |line: String| {
         if args.json {

@@ -11,6 +11,7 @@ pub mod blocks;
 pub mod live;
 pub mod order;
 pub mod plots;
+pub mod quality;
 pub mod replayed;
 pub mod report;
 pub mod signal;
@@ -302,7 +303,7 @@ pub fn compare_signals(
         w.start_s = measured.clock_s(w.start_s);
         w.end_s = measured.clock_s(w.end_s);
     }
-    Ok(CompareReport::new(
+    let mut report = CompareReport::new(
         input,
         [&measured.name, &predicted.name],
         [&speed.name, torque.map_or("", |t| t.name.as_str())],
@@ -310,5 +311,10 @@ pub fn compare_signals(
         alignment,
         &analysis,
         options,
-    ))
+    );
+    report.warnings = [&measured, &predicted]
+        .iter()
+        .flat_map(|s| s.warnings.iter().cloned())
+        .collect();
+    Ok(report)
 }

@@ -205,6 +205,10 @@ pub struct CompareReport {
     pub overall: Overall,
     pub order_spectrum: OrderSpectrum,
     pub tracks: Vec<TrackPoint>,
+    /// Bad input found in the two streams, one line each (printed on
+    /// stderr; not part of the JSON).
+    #[serde(skip)]
+    pub warnings: Vec<String>,
 }
 
 /// [`Alignment`] as reported.
@@ -360,6 +364,7 @@ impl CompareReport {
             overall,
             order_spectrum,
             tracks,
+            warnings: Vec::new(),
         }
     }
 

@@ -17,7 +17,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::blocks::Received;
+use super::blocks::{Placement, Received};
 use super::CompareError;
 use crate::recording::BagReader;
 use crate::ros::{Extractor, MsgSet, Shape};
@@ -91,6 +91,8 @@ pub struct RawStream {
     pub lost_blocks: u64,
     /// Restarts of the count of a headerless stream.
     pub restarts: usize,
+    /// Warnings found while reading (lost blocks, restarts).
+    pub notes: Vec<String>,
 }
 
 /// Uniformly sampled signal, m/s².
@@ -102,6 +104,8 @@ pub struct Signal {
     pub t0: f64,
     /// What t = 0 is, ns (of the bag's clock, e.g. Unix time).
     pub origin_ns: i64,
+    /// Bad input found in the stream, one line each (see [`super::quality`]).
+    pub warnings: Vec<String>,
     /// Sample rate, Hz.
     pub fs: f64,
     /// Samples; NaN where the recording had a gap (for scalar streams, gaps
@@ -342,6 +346,27 @@ impl BlockCount {
     }
 }
 
+/// A warning for headerless blocks `received` as `placed` when blocks were
+/// lost, the count restarted, or the samples arrived at a rate more than
+/// [`super::quality::RATE_TOLERANCE`] off their given one.
+fn headerless_note(name: &str, received: &[Received], placed: &Placement) -> Option<String> {
+    let (first, last) = (received.first()?, received.last()?);
+    let (t0, t1) = (first.received_ns, last.received_ns);
+    let samples: usize = received.iter().skip(1).map(|r| r.samples).sum();
+    let arrived_hz = samples as f64 * 1e9 / (t1 - t0).max(1) as f64;
+    let off = (arrived_hz / first.fs - 1.0).abs() > super::quality::RATE_TOLERANCE;
+    (placed.lost_blocks > 0 || placed.restarts > 0 || (off && received.len() > 10)).then(|| {
+        format!(
+            "{name}: {} headerless blocks lost (gaps), {} restarts of the count, samples arriving at {arrived_hz:.1} Hz for a given {} Hz, in {:.3}–{:.3} s (lost blocks, a publisher restart or a wrong rate)",
+            placed.lost_blocks,
+            placed.restarts,
+            first.fs,
+            t0 as f64 * 1e-9,
+            t1 as f64 * 1e-9
+        )
+    })
+}
+
 /// A log time (ns, unsigned) as signed ns; past 2262 it saturates.
 pub fn log_time_ns(log_time: u64) -> i64 {
     i64::try_from(log_time).unwrap_or(i64::MAX)
@@ -421,11 +446,14 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
     for (stream, blocks) in out.iter_mut().zip(&headerless) {
         let received: Vec<Received> = blocks.iter().map(|b| b.1).collect();
         let placed = super::blocks::place(&received);
-        for ((piece, _), start) in blocks.iter().zip(placed.starts) {
-            stream.pieces[*piece].0 = start;
+        for ((piece, _), start) in blocks.iter().zip(&placed.starts) {
+            stream.pieces[*piece].0 = *start;
         }
         stream.lost_blocks = placed.lost_blocks;
         stream.restarts = placed.restarts;
+        stream
+            .notes
+            .extend(headerless_note(&stream.name, &received, &placed));
     }
     for (stream, req) in out.iter().zip(requests) {
         if stream.values.is_empty() {
@@ -464,6 +492,16 @@ pub fn fill_short_gaps(samples: &mut [f64], max: usize) {
     }
 }
 
+/// The rate (Hz) of scalar stamps `pieces` (sorted): 1 / the median
+/// spacing, refined over the whole span; None with fewer than two distinct stamps.
+fn stamp_rate(pieces: &[(i64, Option<f64>, usize, usize)]) -> Option<f64> {
+    let mut dt: Vec<i64> = pieces.windows(2).map(|w| w[1].0 - w[0].0).collect();
+    dt.retain(|d| *d > 0);
+    dt.sort_unstable();
+    let median = *dt.get(dt.len() / 2)?;
+    Some(1e9 / refined_period(pieces, median as f64))
+}
+
 /// The sample period (ns) of stamps `pieces` (sorted) whose median spacing
 /// is `median` ns: refined over spans growing 1000-fold, each counted in
 /// whole periods of the previous estimate (ns stamps round a non-integer
@@ -496,17 +534,13 @@ impl RawStream {
         let mut pieces = self.pieces.clone();
         pieces.sort_by_key(|p| p.0);
         let block_rate = pieces.iter().find_map(|p| p.1);
+        let given = fs;
         let fs = match (fs, block_rate) {
             (_, Some(r)) => r,
             (Some(r), None) => r,
             (None, None) => {
-                let mut dt: Vec<i64> = pieces.windows(2).map(|w| w[1].0 - w[0].0).collect();
-                dt.retain(|d| *d > 0);
-                dt.sort_unstable();
-                match dt.get(dt.len() / 2) {
-                    // The median spacing, refined over the whole span (ns
-                    // stamps round a non-integer period either way).
-                    Some(&d) => 1e9 / refined_period(&pieces, d as f64),
+                match stamp_rate(&pieces) {
+                    Some(r) => r,
                     None => {
                         return Err(CompareError::Signal {
                             stream: self.name.clone(),
@@ -535,14 +569,22 @@ impl RawStream {
                 ),
             });
         }
-        let mut samples = vec![f64::NAN; len];
-        for &(t, _, start, n) in &pieces {
-            let i0 = index(t) as usize;
-            let end = (i0 + n).min(len);
-            if i0 < end {
-                samples[i0..end].copy_from_slice(&self.values[start..start + (end - i0)]);
-            }
+        let (mut samples, mut warnings) = super::quality::place(
+            &self.name,
+            (&pieces, &self.pieces),
+            &self.values,
+            (fs, t0, len),
+            index,
+        )?;
+        if let (Some(given), None) = (given, block_rate) {
+            let from_stamps = stamp_rate(&pieces);
+            let option = "--sample-rate";
+            warnings.extend(
+                from_stamps
+                    .and_then(|r| super::quality::rate_warning(&self.name, given, r, option)),
+            );
         }
+        warnings.extend(self.notes.iter().cloned());
         if block_rate.is_none() {
             fill_short_gaps(&mut samples, MAX_FILLED_GAP);
         }
@@ -552,6 +594,7 @@ impl RawStream {
             origin_ns,
             fs,
             samples,
+            warnings,
         })
     }
 

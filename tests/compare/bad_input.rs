@@ -265,3 +265,78 @@ fn numeric_options_outside_their_range_are_named() {
         &["--tacho-pulses", "[0.01, 1e5]"],
     );
 }
+
+/// Bad samples in the measured stream (issue 14, "Bad input"): one warning
+/// line each on stderr with the count and the time span, the samples
+/// concerned become gaps so the levels stay exact; nothing usable left is an
+/// exit-2 error.
+#[test]
+fn nan_overlapping_backwards_and_off_rate_samples_are_warned_about() {
+    use super::epoch::assert_levels;
+    use super::known::{Case, Shape};
+    let run_case = |case: &Case, rate: Option<&str>| {
+        let dir = tempfile::tempdir().unwrap();
+        let bag = case.write(dir.path());
+        let mut args = case.args(&bag);
+        if let (Some(rate), Some(i)) = (rate, args.iter().position(|a| a == "--sample-rate")) {
+            args[i + 1] = rate.into();
+        } else if let Some(rate) = rate {
+            args.extend(["--sample-rate".into(), rate.into()]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = super::common::cli::run(&args);
+        (
+            out,
+            args.iter().map(|a| a.to_string()).collect::<Vec<_>>(),
+            dir,
+        )
+    };
+    let case = Case {
+        windows: 8,
+        nan_blocks: vec![20],
+        repeated: vec![30],
+        swapped: Some(40),
+        ..Case::new(Shape::RatedBlocks, 51_200.0)
+    };
+    let (out, _, _dir) = run_case(&case, None);
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(out.status.success(), "{stderr}");
+    for want in [
+        "gearnoise: warning: /rig/accel:accel_px: 512 non-finite samples in 1767225600.",
+        "512 samples covered twice by overlapping messages",
+        "1 messages stamped before an earlier-recorded one (time going backwards)",
+    ] {
+        assert!(stderr.contains(want), "{stderr:?} should say {want:?}");
+    }
+    assert_eq!(stderr.lines().count(), 3, "{stderr}");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_levels(&report, 20.0 * case.gain.log10(), 0.01);
+    assert!(report["skipped_gaps"].as_u64().unwrap() >= 2);
+    // Scalar stamps spaced for 51.2 kHz read at a given 50 kHz.
+    let (out, ..) = run_case(&Case::new(Shape::Imu, 51_200.0), Some("50000"));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains("the stamps are spaced for 51200.0 Hz, --sample-rate says 50000 Hz"),
+        "{stderr}"
+    );
+    // Headerless blocks arriving at 51.2 kHz read as 50 kHz.
+    let (out, ..) = run_case(&Case::new(Shape::F64Blocks, 51_200.0), Some("50000"));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains("samples arriving at 51") && stderr.contains("for a given 50000 Hz"),
+        "{stderr}"
+    );
+    // Nothing usable: every measured sample NaN.
+    let all_nan = Case {
+        nan_blocks: (0..1000).collect(),
+        ..Case::new(Shape::RatedBlocks, 51_200.0)
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let bag = all_nan.write(dir.path());
+    let args = all_nan.args(&bag);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    rejected(
+        &args,
+        &["/rig/accel:accel_px", "no usable sample", "non-finite"],
+    );
+}

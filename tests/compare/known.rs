@@ -72,6 +72,12 @@ pub struct Case {
     /// The publisher pauses after this block for this many blocks (their
     /// samples are lost) and restarts.
     pub restart: Option<(usize, usize)>,
+    /// Measured blocks whose samples are NaN.
+    pub nan_blocks: Vec<usize>,
+    /// Measured blocks recorded twice.
+    pub repeated: Vec<usize>,
+    /// A measured block recorded after the next one.
+    pub swapped: Option<usize>,
 }
 
 /// Pinion teeth of the preset.
@@ -97,6 +103,9 @@ impl Case {
             jitter: 0.3,
             dropped: Vec::new(),
             restart: None,
+            nan_blocks: Vec::new(),
+            repeated: Vec::new(),
+            swapped: None,
         }
     }
 
@@ -273,8 +282,12 @@ impl Case {
             if self.dropped.contains(&b) || paused {
                 continue;
             }
+            let nan = self.nan_blocks.contains(&b);
             let measured: Vec<f64> = (0..self.block)
                 .map(|i| {
+                    if nan {
+                        return f64::NAN;
+                    }
                     let noise = self.noise * rms * 3f64.sqrt() * (2.0 * uniform() - 1.0);
                     self.gain * self.predicted(t(i) - self.delay / self.fs) + noise
                 })
@@ -284,26 +297,31 @@ impl Case {
             } else {
                 (self.jitter * block_ns * uniform()) as i64
             };
-            let received = end_ns + late;
-            match self.shape {
-                Shape::F32Blocks => {
-                    out.push((received, meas_t, float32_multi_array_payload(&measured)))
-                }
-                Shape::F64Blocks => {
-                    out.push((received, meas_t, float64_multi_array_payload(&measured)))
-                }
-                Shape::RatedBlocks => {
-                    let msg = VibrationBlock {
-                        accel_px: measured,
-                        ..predicted.clone()
-                    };
-                    out.push((received, meas_t, to_cdr_payload(&msg).unwrap()));
-                }
-                Shape::Imu | Shape::AccelStamped | Shape::AccelCov => {
-                    for (i, v) in measured.iter().enumerate() {
-                        let ns = self.ns(first + i as f64);
-                        let payload = scalar_payload(self.shape, header(ns), *v);
-                        out.push((received.max(ns), meas_t, payload));
+            // A swapped block is received after the next one (its jitter < a block).
+            let swapped = self.swapped == Some(b);
+            let received = end_ns + late + if swapped { 2 * block_ns as i64 } else { 0 };
+            let copies = if self.repeated.contains(&b) { 2 } else { 1 };
+            for _ in 0..copies {
+                match self.shape {
+                    Shape::F32Blocks => {
+                        out.push((received, meas_t, float32_multi_array_payload(&measured)))
+                    }
+                    Shape::F64Blocks => {
+                        out.push((received, meas_t, float64_multi_array_payload(&measured)))
+                    }
+                    Shape::RatedBlocks => {
+                        let msg = VibrationBlock {
+                            accel_px: measured.clone(),
+                            ..predicted.clone()
+                        };
+                        out.push((received, meas_t, to_cdr_payload(&msg).unwrap()));
+                    }
+                    Shape::Imu | Shape::AccelStamped | Shape::AccelCov => {
+                        for (i, v) in measured.iter().enumerate() {
+                            let ns = self.ns(first + i as f64);
+                            let payload = scalar_payload(self.shape, header(ns), *v);
+                            out.push((received.max(ns), meas_t, payload));
+                        }
                     }
                 }
             }
