@@ -65,8 +65,9 @@ pub fn estimate_delay(
     let lag_max = lags as usize;
     let start = measured.t0.max(predicted.t0);
     let end = measured.end().min(predicted.end());
-    let overlap = ((end - start) * fs).floor();
-    if !(overlap >= (2 * lag_max + 64) as f64) {
+    // No overlap (or NaN) counts as 0.
+    let overlap = ((end - start) * fs).floor().max(0.0);
+    if overlap < (2 * lag_max + 64) as f64 {
         return Err(CompareError::Overlap(format!(
             "{} and {} overlap by {:.3} s; accepted more than {:.3} s (twice --max-delay plus 64 samples)",
             span(measured),
