@@ -1,0 +1,203 @@
+//! Property tests with known answers (issue 14 item 2): every measured shape,
+//! integer and fractional delays, receive-time jitter, dropped blocks, a
+//! publisher restart, 2026 epoch stamps, 1 kHz … 1 MHz. Every window,
+//! harmonic and segment must show 20·log10(g) within 0.01 dB (0.05 dB with
+//! 1 % rms noise) and the delay within 0.05 samples.
+
+use super::common::cli::run;
+use super::epoch::assert_levels;
+use super::known::{Case, Shape, Speed, HARMONICS};
+use serde_json::Value as Json;
+
+/// Runs `case` and checks its known answer; returns the report.
+fn check(case: &Case, tol_db: f64) -> Json {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = case.write(dir.path());
+    let args = case.args(&bag);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = run(&args);
+    assert!(
+        out.status.success(),
+        "{case:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: Json = serde_json::from_slice(&out.stdout).unwrap();
+    let found = report["alignment"]["delay_samples"].as_f64().unwrap();
+    assert!(
+        (found - case.delay).abs() <= 0.05,
+        "{case:?}: delay {found} samples, want {}",
+        case.delay
+    );
+    assert!(report["windows"].as_u64().unwrap() >= 1, "{case:?}");
+    let want = 20.0 * case.gain.log10();
+    let result = std::panic::catch_unwind(|| assert_levels(&report, want, tol_db));
+    if let Err(e) = result {
+        panic!(
+            "{case:?}: {}",
+            e.downcast_ref::<String>().cloned().unwrap_or_default()
+        );
+    }
+    report
+}
+
+const SHAPES: [Shape; 6] = [
+    Shape::F32Blocks,
+    Shape::F64Blocks,
+    Shape::RatedBlocks,
+    Shape::Imu,
+    Shape::AccelStamped,
+    Shape::AccelCov,
+];
+
+#[test]
+fn every_shape_with_integer_and_fractional_delays_and_jitter() {
+    for shape in SHAPES {
+        for delay in [3.0, 2.37] {
+            let case = Case {
+                delay,
+                ..Case::new(shape, 51_200.0)
+            };
+            check(&case, 0.01);
+        }
+    }
+}
+
+#[test]
+fn speed_in_hz_and_from_a_tacho() {
+    for speed in [Speed::Hz, Speed::Tacho(1), Speed::Tacho(60)] {
+        for shape in [Shape::F64Blocks, Shape::Imu] {
+            let case = Case {
+                speed,
+                delay: 1.5,
+                ..Case::new(shape, 51_200.0)
+            };
+            check(&case, 0.01);
+        }
+    }
+}
+
+#[test]
+fn sample_rates_from_1_khz_to_1_mhz() {
+    for fs in [1_000.0, 10_000.0, 100_000.0, 1_000_000.0] {
+        for shape in [Shape::F32Blocks, Shape::RatedBlocks, Shape::AccelStamped] {
+            let case = Case {
+                delay: 4.6,
+                ..Case::new(shape, fs)
+            };
+            check(&case, 0.01);
+        }
+    }
+}
+
+#[test]
+fn dropped_blocks_and_a_publisher_restart_leave_gaps_not_errors() {
+    for shape in [Shape::F32Blocks, Shape::RatedBlocks, Shape::Imu] {
+        let case = Case {
+            windows: 8,
+            dropped: vec![40, 41, 95],
+            restart: Some((130, 40)),
+            delay: 2.5,
+            ..Case::new(shape, 51_200.0)
+        };
+        let report = check(&case, 0.01);
+        assert!(
+            report["skipped_gaps"].as_u64().unwrap() >= 2,
+            "{shape:?}: the gaps are reported: {}",
+            report["skipped_gaps"]
+        );
+    }
+}
+
+#[test]
+fn one_percent_noise_stays_within_five_hundredths_of_a_db() {
+    for shape in [Shape::F64Blocks, Shape::AccelCov] {
+        let case = Case {
+            noise: 0.01,
+            delay: 1.25,
+            windows: 8,
+            ..Case::new(shape, 51_200.0)
+        };
+        check(&case, 0.05);
+    }
+}
+
+/// The longest stream that runs in reasonable CI time: 60 s at 51.2 kHz
+/// (3.1 M samples per stream, 2026 epoch stamps, headerless f32 blocks).
+#[test]
+fn a_long_headerless_stream_at_2026_epoch_stays_exact() {
+    let mut case = Case::new(Shape::F32Blocks, 51_200.0);
+    // 10-revolution windows at ≈ 5 300 rpm are 0.113 s: 480 windows ≈ 60 s.
+    case.windows = 480;
+    case.delay = 2.75;
+    check(&case, 0.01);
+}
+
+/// Levels are rms re 1 µm/s² (ISO 1683): the prediction's harmonic n of
+/// peak amplitude A_n reads 20·log10(A_n / √2 / 1e-6), in the report's
+/// harmonics, every window and the order spectrum; the measured one g·A_n.
+#[test]
+fn levels_are_rms_re_one_micrometre_per_second_squared() {
+    let case = Case::new(Shape::F64Blocks, 51_200.0);
+    let report = check(&case, 0.01);
+    let rms_db = |a: f64| 20.0 * (a / std::f64::consts::SQRT_2 / 1e-6).log10();
+    let close = |got: &Json, want: f64, what: &str| {
+        let got = got.as_f64().unwrap();
+        assert!((got - want).abs() < 0.01, "{what}: {got} dB, want {want}");
+    };
+    for (n, &(a, _)) in HARMONICS.iter().enumerate() {
+        let h = &report["harmonics"][n];
+        close(&h["predicted_db"], rms_db(a), "predicted");
+        close(&h["measured_db"], rms_db(case.gain * a), "measured");
+        for t in report["tracks"].as_array().unwrap() {
+            close(&t["predicted_db"][n], rms_db(a), "window");
+        }
+        let order = (n + 1) * 28;
+        close(
+            &report["order_spectrum"]["predicted_db"][order - 1],
+            rms_db(a),
+            "order spectrum",
+        );
+    }
+    // The table says so.
+    let bag_dir = tempfile::tempdir().unwrap();
+    let bag = case.write(bag_dir.path());
+    let mut args = case.args(&bag);
+    args.pop();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let text = String::from_utf8(run(&args).stdout).unwrap();
+    assert!(text.contains("rms, dB re 1 µm/s²"), "{text}");
+}
+
+/// The live comparison's levels are rms too: a pure sine of peak amplitude
+/// 2 m/s² at the mesh frequency reads 20·log10(2 / √2 / 1e-6) = 123.01 dB.
+#[test]
+fn live_comparison_levels_are_rms() {
+    use gearnoise::compare::LiveComparison;
+    use gearnoise::pipeline::VibrationData;
+    let (fs, n, rpm) = (51_200.0, 512, 3000.0);
+    let mesh_hz = 28.0 * rpm / 60.0;
+    let mut live = LiveComparison::new(28, 10, 2, 0, 0.0);
+    for k in 0..40 {
+        let t0 = (k * n) as f64 / fs;
+        let sine: Vec<f64> = (0..n)
+            .map(|i| 2.0 * (std::f64::consts::TAU * mesh_hz * (t0 + i as f64 / fs)).cos())
+            .collect();
+        let block = VibrationData {
+            start_time: t0,
+            sample_rate_hz: fs,
+            mesh_phase: mesh_hz * t0,
+            speed_rpm: rpm,
+            torque_nm: 45.2,
+            accel: [sine.clone(), sine.clone(), sine.clone(), sine.clone()],
+            bearing_force: Default::default(),
+            dte_um: Vec::new(),
+        };
+        live.push_predicted(&block);
+        live.push_measured(t0, fs, &sine);
+    }
+    let c = live.comparison().expect("a window");
+    let want = 20.0 * (2.0 / std::f64::consts::SQRT_2 / 1e-6f64).log10();
+    for db in [c.measured_db[0], c.predicted_db[0]] {
+        assert!((db - want).abs() < 0.01, "{db} dB, want {want}");
+    }
+}
