@@ -53,6 +53,23 @@ pub enum Error {
     },
 }
 
+/// A number for an error line: as Rust prints it when that is short (`0.32`,
+/// `65536`, `1e-6` as `0.000001`), else in exponent form with at most 5
+/// significant digits (`1e308`, `5e-324`, `3.3941e144`, `4.3956e-4`), so
+/// that no error line prints hundreds of digits.
+pub fn compact(v: f64) -> String {
+    let plain = v.to_string();
+    if plain.len() <= 12 {
+        return plain;
+    }
+    let s = format!("{v:.4e}");
+    // 1.0000e308 → 1e308, 3.3940e147 → 3.394e147.
+    match s.split_once('e') {
+        Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+        None => s,
+    }
+}
+
 /// ` at offset N` for [`Error::Recording`], empty without an offset.
 fn offset_suffix(offset: &Option<u64>) -> String {
     offset
@@ -82,8 +99,8 @@ impl Error {
         } else {
             Err(Error::invalid(
                 name,
-                v,
-                format!("a number in [{low}, {high}]"),
+                compact(v),
+                format!("a number in [{}, {}]", compact(low), compact(high)),
             ))
         }
     }

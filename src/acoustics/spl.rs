@@ -116,11 +116,10 @@ fn check_accel(name: &str, a: Complex<f64>) -> Result<()> {
     if a.re.is_finite() && a.im.is_finite() {
         Ok(())
     } else {
-        Err(Error::invalid(
-            name,
-            a,
-            "a finite acceleration amplitude (m/s²)",
-        ))
+        // A computed amplitude, not a parameter: say so.
+        Err(Error::Unsupported(format!(
+            "the model gave a non-finite acceleration amplitude {name} (m/s²): no sound pressure level"
+        )))
     }
 }
 

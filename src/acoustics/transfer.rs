@@ -233,7 +233,7 @@ fn check_frequency(frequency_hz: f64) -> Result<()> {
     } else {
         Err(Error::invalid(
             "frequency_hz",
-            frequency_hz,
+            crate::error::compact(frequency_hz),
             "a finite frequency >= 0 Hz",
         ))
     }

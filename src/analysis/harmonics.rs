@@ -144,6 +144,9 @@ pub fn analyze_system(
             ),
         ));
     }
+    // Steps that resolve the highest natural frequency (a bound on the work).
+    let cycle_s = 1.0 / system.mesh.pair.mesh_frequency_hz(op.speed_rpm);
+    let steps = crate::dynamics::stability::steps_per_cycle(system, cycle_s, steps)?;
     let settings = SolverSettings::new(steps, harmonics, cycles);
     let gamma = TransferFunction::from_params(params)?;
     let method = if system.contact_loss {

@@ -100,7 +100,7 @@ fn checked(args: &BenchArgs) -> crate::Result<(usize, usize)> {
         if !within(s, 0.0, true, 3600.0) {
             return Err(Error::invalid(
                 "--compare-seconds",
-                s,
+                crate::error::compact(s),
                 "a number in (0, 3600]",
             ));
         }
@@ -109,7 +109,7 @@ fn checked(args: &BenchArgs) -> crate::Result<(usize, usize)> {
         let accepted = "a number in (0, 1000000]";
         return Err(Error::invalid(
             "--sample-rate-hz",
-            args.sample_rate_hz,
+            crate::error::compact(args.sample_rate_hz),
             accepted,
         ));
     }

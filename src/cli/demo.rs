@@ -72,7 +72,7 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
     if !(args.seconds.is_finite() && args.seconds > 0.0 && args.seconds <= 3600.0) {
         return Err(crate::Error::invalid(
             "--seconds",
-            args.seconds,
+            crate::error::compact(args.seconds),
             "a duration in (0, 3600] s",
         ));
     }

@@ -370,8 +370,10 @@ pub fn accepted(kind: &Kind) -> String {
         Kind::Int { min, max } => format!("an integer in [{min}, {max}]"),
         Kind::Float { min, max, min_open } => {
             format!(
-                "a number in {}{min}, {max}]",
-                if *min_open { "(" } else { "[" }
+                "a number in {}{}, {}]",
+                if *min_open { "(" } else { "[" },
+                crate::error::compact(*min),
+                crate::error::compact(*max)
             )
         }
         Kind::Choice(words) => format!("one of {}", words.join(" | ")),

@@ -11,6 +11,7 @@ pub mod propagator;
 pub mod rk4;
 pub mod simulator;
 mod simulator_table;
+pub mod stability;
 pub mod stage_grid;
 pub mod system;
 pub mod tooth_basis;

@@ -275,7 +275,7 @@ fn check_operating_point(system: &GearSystem, op: OperatingPoint, method: Method
     if op.speed_rpm.is_nan() || op.speed_rpm <= 0.0 {
         return Err(Error::invalid(
             "operating.speed_rpm",
-            op.speed_rpm,
+            crate::error::compact(op.speed_rpm),
             "> 0 rpm for a steady state",
         ));
     }
@@ -356,7 +356,20 @@ pub(super) fn fixed_point(
     active: &[usize],
 ) -> Result<(State, f64)> {
     let n = active.len();
-    let rho = monodromy
+    if monodromy
+        .iter()
+        .chain(particular.iter())
+        .any(|x| !x.is_finite())
+    {
+        return Err(diverged());
+    }
+    // A bounded Schur iteration (nalgebra's default has no limit).
+    let rho = nalgebra::linalg::Schur::try_new(monodromy.clone(), f64::EPSILON, 1000 * n.max(1))
+        .ok_or_else(|| {
+            Error::Unsupported(
+                "no periodic steady state: the Floquet multipliers did not converge".into(),
+            )
+        })?
         .complex_eigenvalues()
         .iter()
         .map(|z| z.norm())
@@ -364,7 +377,8 @@ pub(super) fn fixed_point(
     if rho >= 1.0 {
         return Err(Error::Unsupported(format!(
             "no periodic steady state: the configuration is unstable (largest Floquet \
-             multiplier |λ| = {rho:.6} ≥ 1)"
+             multiplier |λ| = {} ≥ 1)",
+            crate::error::compact(rho)
         )));
     }
     let lhs = DMatrix::identity(n, n) - monodromy;
@@ -377,6 +391,13 @@ pub(super) fn fixed_point(
         v[idx] = x[r];
     }
     Ok((State::from_vec(&v), rho))
+}
+
+/// The error of an integration that left the finite numbers.
+fn diverged() -> Error {
+    Error::Unsupported(
+        "no periodic steady state: the integration diverged (non-finite state)".into(),
+    )
 }
 
 /// Transient: integrate periods until the period-start state repeats.
@@ -395,6 +416,9 @@ fn transient(
         let before = cols[0];
         period_map(&mut cols[0]);
         let change = relative_change(&cols[0], &before);
+        if cols[0].to_vec().iter().any(|x| !x.is_finite()) {
+            return Err(diverged());
+        }
         if period == 1 {
             first_norm = norm(&cols[0]);
         } else if norm(&cols[0]) > 1e6 * first_norm.max(1e-300) || !change.is_finite() {

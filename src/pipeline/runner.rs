@@ -158,6 +158,11 @@ impl Pipeline {
     /// A pipeline for the system and acoustics described by `params`.
     pub fn new(params: &ParamSet, settings: PipelineSettings) -> Result<Self> {
         let system = GearSystem::from_params(params)?;
+        crate::dynamics::stability::check_max_step(
+            &system,
+            settings.max_step_seconds,
+            "analysis.max_step_us",
+        )?;
         let teeth = system.mesh.pair.spec.pinion.teeth;
         Ok(Pipeline {
             tracker: OrderTracker::new(settings.revolutions, teeth),

@@ -217,7 +217,7 @@ pub fn waterfall(
     if !offset_per_step.is_finite() || offset_per_step < 0.0 {
         return Err(Error::invalid(
             "offset_per_step",
-            offset_per_step,
+            crate::error::compact(offset_per_step),
             "a finite offset >= 0 (level units per rpm step)",
         ));
     }

@@ -67,7 +67,7 @@ impl SessionSettings {
         if min_torque > max_torque {
             return Err(Error::invalid(
                 "node.min_torque_nm",
-                min_torque,
+                crate::error::compact(min_torque),
                 format!("≤ node.max_torque_nm = {max_torque}"),
             ));
         }

@@ -68,7 +68,7 @@ pub fn run_within(args: &[&str], secs: u64) -> Option<Output> {
         }
         std::thread::sleep(Duration::from_millis(20));
     };
-    let mut read = |f: &mut std::fs::File| {
+    let read = |f: &mut std::fs::File| {
         let mut v = Vec::new();
         f.rewind().unwrap();
         f.read_to_end(&mut v).unwrap();
