@@ -15,6 +15,7 @@ pub mod demo;
 pub mod dynamics;
 pub mod error;
 pub mod excitation;
+pub mod files;
 pub mod gear;
 pub mod pipeline;
 pub mod plots;

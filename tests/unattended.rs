@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::bags::edited_bag;
+use common::bags::{edited_bag, with_edited_parameters};
 use common::cli::run_within;
 use gearnoise::recording::BagReader;
 
@@ -138,5 +138,106 @@ fn error_lines_print_numbers_compactly() {
         ],
         30,
         &["= 1e-300", "e152 rad/s"],
+    );
+}
+
+/// A bag whose recorded parameters name files is refused by replay and
+/// compare --replay unless --allow-recorded-files is given (or the user gives
+/// the parameter); no file content is echoed.
+#[test]
+fn files_a_bag_names_are_read_only_when_allowed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "undulation.pinion.trace_file",
+            Some(("undulation.pinion.kind", "measured")),
+        ),
+        (
+            "mesh.stiffness.table_file",
+            Some(("mesh.stiffness.model", "table")),
+        ),
+        ("acoustics.transfer_function_file", None),
+    ];
+    for (param, companion) in cases {
+        let bag = tmp.path().join(param);
+        with_edited_parameters(Path::new("bags/runup"), &bag, |r| {
+            r.insert(param.into(), "/etc/passwd".into());
+            if let Some((k, v)) = companion {
+                r.insert(k.into(), v.into());
+            }
+        });
+        let out = tmp.path().join(format!("{param}.out"));
+        let err = refused_within(
+            &["replay", s(&bag), "-o", s(&out)],
+            30,
+            &[param, "--allow-recorded-files"],
+        );
+        assert!(!out.exists());
+        assert!(!err.contains("root:"), "{err}");
+        // Allowed, the file is read: its content is not a valid table, and the
+        // error quotes at most a short escaped snippet of it.
+        let args = ["replay", s(&bag), "-o", s(&out), "--allow-recorded-files"];
+        let err = refused_within(&args, 30, &[param]);
+        // (No line of it whole: at most 16 characters of a cell.)
+        assert!(!err.contains("root:x:0:0:root:/"), "{err}");
+        assert!(!err.contains("daemon:x:1:1:daemon"), "{err}");
+        // compare --replay is refused the same way.
+        refused_within(
+            &[
+                "compare",
+                s(&bag),
+                "--measured",
+                "/rig/accel_pinion:data",
+                "--sample-rate",
+                "25600",
+                "--unit",
+                "g",
+                "--replay",
+            ],
+            30,
+            &[param, "--allow-recorded-files"],
+        );
+    }
+}
+
+/// Every file read is capped: /dev/zero as a parameter file, a trace, or a
+/// bag's metadata.yaml is a one-line error, in bounded time and memory.
+#[test]
+fn file_reads_are_capped() {
+    let tmp = tempfile::tempdir().unwrap();
+    refused_within(
+        &["analyze", "--config", "/dev/zero"],
+        30,
+        &["/dev/zero", "MiB"],
+    );
+    refused_within(
+        &[
+            "analyze",
+            "--set",
+            "undulation.pinion.kind=measured",
+            "--set",
+            "undulation.pinion.trace_file=/dev/zero",
+        ],
+        30,
+        &["undulation.pinion.trace_file", "MiB"],
+    );
+    refused_within(
+        &[
+            "analyze",
+            "--set",
+            "acoustics.transfer_function_file=/dev/zero",
+        ],
+        30,
+        &["acoustics.transfer_function_file", "MiB"],
+    );
+    let bag = tmp.path().join("bag");
+    std::fs::create_dir(&bag).unwrap();
+    std::fs::copy("bags/runup/runup_0.mcap", bag.join("runup_0.mcap")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", bag.join("metadata.yaml")).unwrap();
+    let out = tmp.path().join("out");
+    refused_within(
+        &["replay", s(&bag), "-o", s(&out)],
+        30,
+        &["metadata.yaml", "MiB"],
     );
 }

@@ -135,7 +135,8 @@ impl TransferFunction {
     /// Read a transfer-function CSV file (format in the module docs).
     pub fn from_csv_file(path: &Path) -> Result<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::file(FILE_PARAM, &shown, e))?;
+        let text = crate::files::read_text(path, crate::files::MAX_TEXT_BYTES)
+            .map_err(|e| Error::file(FILE_PARAM, &shown, e))?;
         Self::from_csv_text(&text, &shown)
     }
 
@@ -284,12 +285,16 @@ impl Table {
         for (i, c) in csv.columns.iter().enumerate() {
             if !KNOWN_COLUMNS.contains(&c.as_str()) {
                 return Err(err(format!(
-                    "unknown column `{c}` (accepted: {})",
+                    "unknown column `{}` (accepted: {})",
+                    crate::files::snippet(c),
                     KNOWN_COLUMNS.join(", ")
                 )));
             }
             if csv.columns[..i].contains(c) {
-                return Err(err(format!("column `{c}` appears twice")));
+                return Err(err(format!(
+                    "column `{}` appears twice",
+                    crate::files::snippet(c)
+                )));
             }
         }
         let f_col = csv.require("frequency_hz", FILE_PARAM, source)?;

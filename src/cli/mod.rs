@@ -21,7 +21,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::config::ParamSet;
 use crate::recording::BagReader;
-use crate::session::recorded_params::apply_recorded;
+use crate::session::recorded_params::{apply_recorded, check_recorded_files};
 use crate::session::replay::open_for_replay;
 
 /// Exit code for bad input (configuration, files, usage).
@@ -128,13 +128,20 @@ pub struct RecordedConfigArgs {
     /// Ignore the parameters recorded in the bag: start from --preset.
     #[arg(long)]
     pub no_recorded_parameters: bool,
+    /// Read the files the bag's recorded parameters name (traces, stiffness
+    /// table, transfer function); without it such a bag is refused unless
+    /// --set/--config gives those parameters.
+    #[arg(long)]
+    pub allow_recorded_files: bool,
 }
 
 impl RecordedConfigArgs {
     /// [`ConfigArgs::load_over_recording`] of `bag`, unless told to ignore it.
     pub fn load_for(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, bool)> {
-        let bag = bag.filter(|_| !self.no_recorded_parameters);
-        self.config.load_over_recording(bag)
+        match bag.filter(|_| !self.no_recorded_parameters) {
+            Some(bag) => self.load_for_open(&open_for_replay(bag)?, bag),
+            None => self.config.load_over(None),
+        }
     }
 
     /// [`Self::load_for`] of a bag already open (`path` names it).
@@ -144,7 +151,11 @@ impl RecordedConfigArgs {
         path: &Path,
     ) -> crate::Result<(ParamSet, bool)> {
         let bag = Some((reader, path)).filter(|_| !self.no_recorded_parameters);
-        self.config.load_over(bag)
+        let loaded = self.config.load_over(bag)?;
+        if bag.is_some() {
+            check_recorded_files(&loaded.0, reader, path, self.allow_recorded_files)?;
+        }
+        Ok(loaded)
     }
 }
 

@@ -370,7 +370,8 @@ impl ParamSet {
     /// Apply a parameter file from disk; relative paths inside resolve against its folder.
     pub fn apply_file(&mut self, path: &Path) -> Result<()> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::file("--config", &shown, e))?;
+        let text = crate::files::read_text(path, crate::files::MAX_TEXT_BYTES)
+            .map_err(|e| Error::file("--config", &shown, e))?;
         self.apply_yaml_text(&text, &shown, path.parent())
     }
 

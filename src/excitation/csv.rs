@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::files::snippet;
 
 /// A numeric CSV table: named columns of finite numbers.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,7 +45,7 @@ impl NumericCsv {
                         "line {line_no}: {} fields, expected {} ({})",
                         cells.len(),
                         columns.len(),
-                        columns.join(",")
+                        snippet(&columns.join(","))
                     ),
                 ));
             }
@@ -56,7 +57,11 @@ impl NumericCsv {
                     _ => Err(Error::file(
                         param,
                         source,
-                        format!("line {line_no}: column `{col}`: `{cell}` is not a finite number"),
+                        format!(
+                            "line {line_no}: column `{}`: `{}` is not a finite number",
+                            snippet(col),
+                            snippet(cell)
+                        ),
                     )),
                 })
                 .collect::<Result<Vec<f64>>>()?;
@@ -77,7 +82,8 @@ impl NumericCsv {
     /// Read and parse a CSV file.
     pub fn read(path: &Path, param: &str) -> Result<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::file(param, &shown, e))?;
+        let text = crate::files::read_text(path, crate::files::MAX_TEXT_BYTES)
+            .map_err(|e| Error::file(param, &shown, e))?;
         Self::parse(&text, param, &shown)
     }
 
@@ -95,7 +101,7 @@ impl NumericCsv {
                 format!(
                     "line {}: missing column `{name}` (columns: {})",
                     self.header_line,
-                    self.columns.join(",")
+                    snippet(&self.columns.join(","))
                 ),
             )
         })

@@ -213,7 +213,7 @@ impl BagMetadata {
 
     /// Reads and parses `<dir>/metadata.yaml`.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::files::read_text(path, MAX_METADATA_BYTES)
             .map_err(|e| Error::recording(path, None, format!("cannot read: {e}")))?;
         Self::from_yaml(&text, path)
     }
@@ -227,6 +227,9 @@ impl BagMetadata {
             .map_err(|e| Error::recording(path, None, format!("cannot write: {e}")))
     }
 }
+
+/// Largest `metadata.yaml` read, bytes (rosbag2 writes a few kB per topic).
+pub const MAX_METADATA_BYTES: u64 = 1 << 20;
 
 /// A missing or `null` value as the type's default.
 fn null_as_default<'de, D, T>(d: D) -> std::result::Result<T, D::Error>

@@ -84,6 +84,47 @@ pub fn apply_recorded(params: &mut ParamSet, reader: &BagReader, input: &Path) -
     Ok(true)
 }
 
+/// Refuse a run on files the bag names: every file-path parameter recorded
+/// in `reader`'s bag (opened from `input`) with a non-empty value that
+/// `params` still holds is an error (a bag from elsewhere may name
+/// `/dev/zero` or `/etc/passwd`), unless the user overrode it (`--set`,
+/// `--config`) or allowed it (`--allow-recorded-files`, `allowed`).
+pub fn check_recorded_files(
+    params: &ParamSet,
+    reader: &BagReader,
+    input: &Path,
+    allowed: bool,
+) -> Result<()> {
+    let Some(record) = reader
+        .metadata_record(PARAMETERS_RECORD)
+        .filter(|_| !allowed)
+    else {
+        return Ok(());
+    };
+    for (name, value) in record {
+        let is_path = crate::config::registry::find(name)
+            .is_some_and(|s| matches!(s.kind, crate::config::Kind::Path));
+        if !is_path || params.get(name).to_yaml_flow() != *value {
+            continue;
+        }
+        if let crate::config::Value::Word(path) = params.get(name) {
+            if path.is_empty() {
+                continue;
+            }
+        }
+        return Err(Error::recording(
+            input,
+            None,
+            format!(
+                "recorded parameter `{name}` names a file ({}): files a bag names are read only \
+                 with --allow-recorded-files (or give `{name}` with --set or --config)",
+                crate::files::snippet(value)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// [`apply_recorded`] on the bag directory or `.mcap` file at `input`.
 pub fn apply_recorded_from(params: &mut ParamSet, input: &Path) -> Result<bool> {
     let reader = BagReader::open_with(input, ReadOptions { tolerant: false })?;

@@ -362,15 +362,53 @@ pub fn edited_runup(
     edited_bag(src, dst, schema, |m| payload(m).map(|d| (m.log_time, d)));
 }
 
-/// [`edited_runup`] whose `edit` gives each kept message's log time and payload.
+/// [`edited_runup`] whose `edit` gives each kept message's log time and payload
+/// (no metadata records are copied).
 pub fn edited_bag(
     src: &Path,
     dst: &Path,
     schema: impl Fn(&str) -> String,
     edit: impl Fn(&BagMessage) -> Option<(u64, Vec<u8>)>,
 ) {
+    copy_bag(src, dst, WriterOptions::default(), schema, edit);
+}
+
+/// A copy of the bag at `src` at `dst` with its recorded parameters (the
+/// `gearnoise/parameters` metadata record) passed through `edit`.
+pub fn with_edited_parameters(
+    src: &Path,
+    dst: &Path,
+    edit: impl Fn(&mut BTreeMap<String, String>),
+) {
+    const RECORD: &str = gearnoise::session::recorded_params::PARAMETERS_RECORD;
+    let mut record = BagReader::open(src)
+        .unwrap()
+        .metadata_record(RECORD)
+        .cloned()
+        .unwrap_or_default();
+    edit(&mut record);
+    let options = WriterOptions {
+        metadata_records: vec![(RECORD.to_string(), record)],
+        ..WriterOptions::default()
+    };
+    copy_bag(
+        src,
+        dst,
+        options,
+        |t| t.to_owned(),
+        |m| Some((m.log_time, m.data.clone())),
+    );
+}
+
+fn copy_bag(
+    src: &Path,
+    dst: &Path,
+    options: WriterOptions,
+    schema: impl Fn(&str) -> String,
+    edit: impl Fn(&BagMessage) -> Option<(u64, Vec<u8>)>,
+) {
     let reader = BagReader::open(src).unwrap();
-    let mut w = BagWriter::create(dst, WriterOptions::default()).unwrap();
+    let mut w = BagWriter::create(dst, options).unwrap();
     let mut ids = BTreeMap::new();
     for t in reader.topics() {
         let mut text = t.schema_text.clone();

@@ -177,7 +177,8 @@ impl StiffnessTable {
     /// Read a CSV file (see [`StiffnessTable::from_csv_text`]).
     pub fn from_csv_file(path: &Path, pair: &GearPair) -> Result<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::file(PARAM, &shown, e))?;
+        let text = crate::files::read_text(path, crate::files::MAX_TEXT_BYTES)
+            .map_err(|e| Error::file(PARAM, &shown, e))?;
         Self::from_csv_text(&text, pair, &shown)
     }
 

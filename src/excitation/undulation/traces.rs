@@ -114,7 +114,8 @@ impl ToothTraces {
     /// Read and parse a trace file (see [`ToothTraces::from_csv_text`]).
     pub fn from_csv_file(path: &Path, teeth: u32, param: &str) -> Result<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::file(param, &shown, e))?;
+        let text = crate::files::read_text(path, crate::files::MAX_TEXT_BYTES)
+            .map_err(|e| Error::file(param, &shown, e))?;
         Self::from_csv_text(&text, teeth, param, &shown)
     }
 
