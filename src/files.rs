@@ -59,6 +59,42 @@ pub fn snippet(text: &str) -> String {
     out
 }
 
+/// Deepest nesting of YAML flow collections (`[`, `{`) accepted: checked
+/// before parsing, in one pass, because the parser's own recursion limit is
+/// reached only after quadratic work (100,000 `[` took 37 s).
+pub const MAX_YAML_DEPTH: usize = 64;
+
+/// `Ok` when `text` nests flow collections at most [`MAX_YAML_DEPTH`] deep
+/// (brackets inside quotes and comments do not count); else the reason.
+pub fn check_yaml_depth(text: &str) -> Result<(), String> {
+    let (mut depth, mut quote, mut comment, mut prev) = (0usize, None, false, '\n');
+    for (line, c) in text.chars().scan(1usize, |l, c| {
+        let at = *l;
+        *l += usize::from(c == '\n');
+        Some((at, c))
+    }) {
+        match (quote, c) {
+            _ if comment => comment = c != '\n',
+            (None, '#') if prev.is_whitespace() => comment = true,
+            // A quote opens a scalar only at a token start (`don't` is plain).
+            (None, '\'' | '"') if prev.is_whitespace() || "[{,:".contains(prev) => quote = Some(c),
+            (Some(q), _) if c == q => quote = None,
+            (None, '[' | '{') => {
+                depth += 1;
+                if depth > MAX_YAML_DEPTH {
+                    return Err(format!(
+                        "line {line}: nested deeper than {MAX_YAML_DEPTH} levels"
+                    ));
+                }
+            }
+            (None, ']' | '}') => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        prev = c;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -73,5 +109,19 @@ mod tests {
         assert_eq!(snippet("a\nb"), "a\\nb");
         let long = "x".repeat(100);
         assert_eq!(snippet(&long).chars().count(), SNIPPET_CHARS + 1);
+    }
+
+    #[test]
+    fn yaml_depth_counts_flow_brackets_outside_quotes_and_comments() {
+        let deep = "[".repeat(MAX_YAML_DEPTH + 1);
+        assert!(check_yaml_depth(&deep)
+            .unwrap_err()
+            .contains("deeper than 64"));
+        let ok = "[".repeat(MAX_YAML_DEPTH) + &"]".repeat(MAX_YAML_DEPTH);
+        assert_eq!(check_yaml_depth(&ok), Ok(()));
+        let quoted = format!("a: '{deep}'\nb: \"{deep}\" # {deep}\nc: x#{{");
+        assert_eq!(check_yaml_depth(&quoted), Ok(()));
+        // An apostrophe inside a plain scalar opens no quote.
+        assert!(check_yaml_depth(&format!("[don't, {deep}")).is_err());
     }
 }

@@ -241,3 +241,49 @@ fn file_reads_are_capped() {
         &["metadata.yaml", "MiB"],
     );
 }
+
+/// 100,000 nested `[` in a parameter file, a `--set` value or a bag's
+/// metadata.yaml fail with a one-line depth error (checked before parsing).
+#[test]
+fn deeply_nested_yaml_is_refused_before_parsing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let deep = "[".repeat(100_000);
+    let config = tmp.path().join("deep.yaml");
+    std::fs::write(
+        &config,
+        format!("/**:\n  ros__parameters:\n    x: {deep}\n"),
+    )
+    .unwrap();
+    refused_within(
+        &["analyze", "--config", s(&config)],
+        30,
+        &["deep.yaml", "nested deeper than 64"],
+    );
+    refused_within(
+        &["geometry", "--config", s(&config)],
+        30,
+        &["nested deeper than 64"],
+    );
+    let set = format!("gear.module_mm={deep}");
+    let err = refused_within(
+        &["analyze", "--set", &set],
+        30,
+        &["gear.module_mm", "nested deeper than 64"],
+    );
+    assert!(err.len() < 400, "{err}");
+    let bag = tmp.path().join("bag");
+    std::fs::create_dir(&bag).unwrap();
+    std::fs::copy("bags/runup/runup_0.mcap", bag.join("runup_0.mcap")).unwrap();
+    let meta = std::fs::read_to_string("bags/runup/metadata.yaml").unwrap();
+    std::fs::write(
+        bag.join("metadata.yaml"),
+        format!("{meta}  custom: {deep}\n"),
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    refused_within(
+        &["replay", s(&bag), "-o", s(&out)],
+        30,
+        &["metadata.yaml", "nested deeper than 64"],
+    );
+}

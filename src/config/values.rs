@@ -283,8 +283,13 @@ impl ParamSet {
         let yaml: Yaml = if text.trim().is_empty() {
             Yaml::String(String::new())
         } else {
-            super::yaml::parse(text)
-                .map_err(|e| Error::invalid(name, text, format!("a YAML flow value ({e})")))?
+            super::yaml::parse(text).map_err(|e| {
+                Error::invalid(
+                    name,
+                    crate::files::snippet(text),
+                    format!("a YAML flow value ({e})"),
+                )
+            })?
         };
         // A rejected number is shown as typed (an integer beyond 64 bits is held as the
         // nearest float).

@@ -8,9 +8,13 @@ use serde::de::{self, Deserialize, Deserializer, EnumAccess, MapAccess, SeqAcces
 use serde_norway::value::{Tag, TaggedValue};
 use serde_norway::{Mapping, Value as Yaml};
 
-/// Parses `text` as one YAML document.
-pub(super) fn parse(text: &str) -> Result<Yaml, serde_norway::Error> {
-    serde_norway::from_str::<Loose>(text).map(|l| l.0)
+/// Parses `text` as one YAML document, refusing deep nesting before parsing
+/// ([`crate::files::check_yaml_depth`]).
+pub(super) fn parse(text: &str) -> Result<Yaml, String> {
+    crate::files::check_yaml_depth(text)?;
+    serde_norway::from_str::<Loose>(text)
+        .map(|l| l.0)
+        .map_err(|e| e.to_string())
 }
 
 struct Loose(Yaml);

@@ -205,6 +205,9 @@ impl BagMetadata {
 
     /// Parses `metadata.yaml` text; `path` names the file in errors.
     pub fn from_yaml(text: &str, path: &Path) -> Result<Self> {
+        crate::files::check_yaml_depth(text).map_err(|e| {
+            Error::recording(path, None, format!("not a rosbag2 metadata file: {e}"))
+        })?;
         let doc: MetadataFile = serde_norway::from_str(text).map_err(|e| {
             Error::recording(path, None, format!("not a rosbag2 metadata file: {e}"))
         })?;
