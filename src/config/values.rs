@@ -283,8 +283,13 @@ impl ParamSet {
         let yaml: Yaml = if text.trim().is_empty() {
             Yaml::String(String::new())
         } else {
-            super::yaml::parse(text)
-                .map_err(|e| Error::invalid(name, text, format!("a YAML flow value ({e})")))?
+            super::yaml::parse(text).map_err(|e| {
+                Error::invalid(
+                    name,
+                    crate::files::snippet(text),
+                    format!("a YAML flow value ({e})"),
+                )
+            })?
         };
         // A rejected number is shown as typed (an integer beyond 64 bits is held as the
         // nearest float).
@@ -370,7 +375,8 @@ impl ParamSet {
     /// Apply a parameter file from disk; relative paths inside resolve against its folder.
     pub fn apply_file(&mut self, path: &Path) -> Result<()> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::file("--config", &shown, e))?;
+        let text = crate::files::read_text(path, crate::files::MAX_TEXT_BYTES)
+            .map_err(|e| Error::file("--config", &shown, e))?;
         self.apply_yaml_text(&text, &shown, path.parent())
     }
 
