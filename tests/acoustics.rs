@@ -192,9 +192,28 @@ fn csv_phase_columns() {
         135.0,
         1e-12
     ));
-    // The relative phase of Γ does not change the min–max range.
-    let a = spl_at(&tf, 150.0, 1.0, 1.0).unwrap();
-    assert!(a.min < a.max);
+    // The relative phase of Γ does not change the min–max range: the same magnitudes
+    // without phases (Γ real) give the same path levels and the same range.
+    let no_phase = TransferFunction::from_csv_text(
+        "frequency_hz,magnitude_db\n100,80\n200,80\n",
+        "no_phase.csv",
+    )
+    .unwrap();
+    for (ax, ay) in [
+        (Complex::new(1.0, 0.0), Complex::new(1.0, 0.0)),
+        (Complex::new(0.3, -2.0), Complex::new(0.0, 0.7)),
+    ] {
+        let a = spl_at(&tf, 150.0, ax, ay).unwrap();
+        let b = spl_at(&no_phase, 150.0, ax, ay).unwrap();
+        assert!(a.min < a.max, "{a:?}");
+        for (u, v) in [(a.x, b.x), (a.y, b.y), (a.min, b.min), (a.max, b.max)] {
+            // (equal path levels give a range down to −∞ dB)
+            assert!(
+                u == v || close(u, v, 1e-9),
+                "with phases {a:?}, without {b:?}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -64,22 +64,110 @@ fn analyze_json_has_the_documented_keys() {
     assert!((h["frequency_hz"].as_f64().unwrap() - 4550.0).abs() < 1e-9);
 }
 
+/// `analyze --json` of `sets`, which must exit 0.
+fn analyze_json(sets: &[&str]) -> serde_json::Value {
+    let mut args = vec!["analyze", "--json"];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let out = gearnoise(&args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn levels(rows: &serde_json::Value) -> Vec<(f64, f64)> {
+    rows.as_array()
+        .unwrap()
+        .iter()
+        .map(|h| {
+            let l = &h["spl_db"];
+            (l["x"].as_f64().unwrap(), l["y"].as_f64().unwrap())
+        })
+        .collect()
+}
+
 #[test]
 fn relative_to_prints_level_differences() {
-    for reference in ["smooth", "lti"] {
-        let out = gearnoise(&[
+    let wavy = "undulation.pinion.kind=sinusoidal";
+    for (reference, reference_sets) in [
+        (
+            "smooth",
+            vec![
+                wavy,
+                "undulation.pinion.kind=smooth",
+                "undulation.gear.kind=smooth",
+            ],
+        ),
+        ("lti", vec![wavy, "analysis.model=6dof-lti"]),
+    ] {
+        let out = gearnoise(&["analyze", "--set", wavy, "--relative-to", reference]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        let table = text
+            .split("ΔL against the reference [dB]:")
+            .nth(1)
+            .unwrap_or_else(|| panic!("no ΔL table: {text}"));
+        // The reference rows in the JSON are the reference configuration's own analysis.
+        let json = gearnoise(&[
             "analyze",
+            "--json",
             "--set",
-            "undulation.pinion.kind=sinusoidal",
+            wavy,
             "--relative-to",
             reference,
         ]);
-        assert!(out.status.success());
-        let text = String::from_utf8(out.stdout).unwrap();
-        assert!(text.contains("ΔL against the reference"), "{text}");
-        let json = gearnoise(&["analyze", "--json", "--relative-to", reference]);
+        assert!(
+            json.status.success(),
+            "{}",
+            String::from_utf8_lossy(&json.stderr)
+        );
         let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
         assert_eq!(v["relative_to"]["reference"], reference);
+        let own = levels(&v["harmonics"]);
+        let of_reference = levels(&v["relative_to"]["harmonics"]);
+        assert_eq!(
+            of_reference,
+            levels(&analyze_json(&reference_sets)["harmonics"])
+        );
+        // Each printed ΔL is the difference of the two analyses' levels.
+        let rows: Vec<Vec<f64>> = table
+            .lines()
+            .skip(1)
+            .take_while(|l| !l.trim().is_empty() && !l.contains("shaft orders"))
+            .map(|l| {
+                l.replace(['(', ')', ','], " ")
+                    .split_whitespace()
+                    .map(|x| x.parse().unwrap())
+                    .collect()
+            })
+            .collect();
+        assert_eq!(rows.len(), own.len(), "{table}");
+        let mut nonzero = false;
+        for (row, ((x, y), (xr, yr))) in rows.iter().zip(own.iter().zip(&of_reference)) {
+            assert!(
+                (row[1] - (x - xr)).abs() <= 0.005 + 1e-9,
+                "{row:?}: ΔL_px {}",
+                x - xr
+            );
+            assert!(
+                (row[2] - (y - yr)).abs() <= 0.005 + 1e-9,
+                "{row:?}: ΔL_py {}",
+                y - yr
+            );
+            nonzero |= (x - xr).abs() > 0.01;
+        }
+        assert!(
+            nonzero,
+            "the undulation changes no level against {reference}: {table}"
+        );
     }
 }
 

@@ -323,37 +323,30 @@ fn crash_loses_at_most_the_last_flush_interval() {
 }
 
 #[test]
-fn throughput_500k_small_messages() {
+fn half_a_million_small_messages_round_trip_in_order() {
+    // Its write/read rate is a bench: `cargo bench --bench recording`.
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("bench");
     let n = 500_000u64;
-    let start = Instant::now();
     let mut w = BagWriter::create(&dir, WriterOptions::default()).unwrap();
     let id = w.add_topic(&bags::counter("/bench")).unwrap();
+    let time = |seq: u64| T0 + seq * 100_000; // 10 kHz
     for seq in 0..n {
-        let t = T0 + seq * 100_000; // 10 kHz
+        let t = time(seq);
         w.write(id, t, t, &bags::payload(2, seq as u32, t)).unwrap();
     }
     w.finish().unwrap();
-    let write_s = start.elapsed().as_secs_f64();
-    let start = Instant::now();
     let r = BagReader::open(&dir).unwrap();
     assert_eq!(r.message_count(), n);
     let mut next = 0u64;
     for m in r.messages() {
         let m = m.unwrap();
-        let seq = u64::from_le_bytes(m.data[4..12].try_into().unwrap());
-        assert_eq!(seq, next);
+        let t = time(next);
+        assert_eq!((m.log_time, m.publish_time), (t, t), "message {next}");
+        assert_eq!(m.data, bags::payload(2, next as u32, t), "message {next}");
         next += 1;
     }
     assert_eq!(next, n);
-    let read_s = start.elapsed().as_secs_f64();
-    let size = std::fs::metadata(dir.join("bench_0.mcap")).unwrap().len();
-    println!(
-        "throughput: wrote {n} messages in {write_s:.3} s ({:.0} msg/s), read in {read_s:.3} s ({:.0} msg/s), file {size} bytes",
-        n as f64 / write_s,
-        n as f64 / read_s
-    );
 }
 
 #[test]
@@ -487,14 +480,43 @@ fn writer_rejects_bad_input_with_clear_errors() {
     assert!(e.to_string().contains("not empty"), "{e}");
 }
 
-/// Opens and reads `path` strictly and tolerantly; errors are fine, panics are not.
-fn read_any(path: &Path) -> usize {
+/// A message as read: topic, times, sequence and payload.
+type Record = (String, u64, u64, u32, Vec<u8>);
+
+fn record(m: &gearnoise::recording::BagMessage) -> Record {
+    let t = &m.topic.topic;
+    (
+        t.clone(),
+        m.log_time,
+        m.publish_time,
+        m.sequence,
+        m.data.clone(),
+    )
+}
+
+/// Opens and reads `path` strictly and tolerantly; errors are fine, panics are not, and
+/// every message read as valid is one of `genuine` (the messages of the undamaged file):
+/// a damaged file never yields a corrupt message as a good one. Returns how many were read.
+fn read_any(path: &Path, genuine: &std::collections::HashSet<Record>) -> usize {
     let mut n = 0;
     for options in [ReadOptions::default(), TOLERANT] {
         if let Ok(r) = BagReader::open_with(path, options) {
-            n += r.messages().take_while(|m| m.is_ok()).count();
-            if let Err(e) = r.messages().find_map(|m| m.err()).map_or(Ok(()), Err) {
-                assert!(!e.to_string().contains('\n'));
+            for m in r.messages() {
+                match m {
+                    Ok(m) => {
+                        assert!(
+                            genuine.contains(&record(&m)),
+                            "{options:?}: a corrupt message read as valid: {} at {} ns",
+                            m.topic.topic,
+                            m.log_time
+                        );
+                        n += 1;
+                    }
+                    Err(e) => {
+                        assert!(!e.to_string().contains('\n'));
+                        break;
+                    }
+                }
             }
         }
     }
@@ -510,21 +532,35 @@ fn every_truncation_and_byte_flip_is_an_error_not_a_panic() {
     ];
     let mut k = 0;
     // A fresh file per case: rewriting one truncated file makes ext4 flush it on every close.
-    let mut check = |bytes: &[u8]| {
+    let mut check = |bytes: &[u8], genuine: &std::collections::HashSet<Record>| {
         let path = tmp.path().join(format!("fuzz{k}.mcap"));
         k += 1;
         std::fs::write(&path, bytes).unwrap();
-        read_any(&path);
+        let n = read_any(&path, genuine);
         std::fs::remove_file(&path).unwrap();
+        n
     };
+    let mut read = 0;
     for bytes in &valid {
+        let path = tmp.path().join("genuine.mcap");
+        std::fs::write(&path, bytes).unwrap();
+        let genuine: std::collections::HashSet<Record> = BagReader::open_with(&path, TOLERANT)
+            .unwrap()
+            .messages()
+            .map_while(|m| m.ok())
+            .map(|m| record(&m))
+            .collect();
+        assert!(genuine.len() >= 40, "{} genuine messages", genuine.len());
         for len in 0..bytes.len() {
-            check(&bytes[..len]);
+            read += check(&bytes[..len], &genuine);
         }
         for i in 0..bytes.len() {
             let mut b = bytes.clone();
             b[i] ^= 0xff;
-            check(&b);
+            read += check(&b, &genuine);
         }
     }
+    // The mutants are read, not just rejected: most cut or flipped files still give
+    // their undamaged messages.
+    assert!(read > 100_000, "{read} messages read from all mutants");
 }

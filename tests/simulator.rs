@@ -57,28 +57,81 @@ fn transient_simulation_settles_on_the_periodic_steady_state() {
 }
 
 #[test]
-fn same_inputs_give_bit_identical_outputs_whatever_the_block_split() {
+fn same_inputs_give_the_same_outputs_whatever_the_block_split() {
+    // Bit-identical for the same split (the model is deterministic); across different
+    // splits each channel agrees to TOLERANCE of its largest magnitude, not to the bit: a
+    // block long enough for the propagator takes that path, a short one RK4, and the two
+    // differ by their truncation errors.
+    // Measured worst: 7.2e-6 (ten 100-sample blocks, all RK4, against the propagator's
+    // 512-sample blocks), i.e. below 1e-4 dB in any level.
+    const TOLERANCE: f64 = 2e-5;
     let p = ParamSet::nasa_glenn();
     let system = GearSystem::from_params(&p).unwrap();
-    let sim = Simulator::new(&system, 256);
     let dt = 1.0 / 51_200.0;
-    let ramp = |a: f64, b: f64| DriveRamp {
-        speed_start_rpm: a,
-        speed_end_rpm: b,
+    let held = |rpm: f64| DriveRamp {
+        speed_start_rpm: rpm,
+        speed_end_rpm: rpm,
         torque_start_nm: 22.6,
         torque_end_nm: 22.6,
     };
-    let run = || {
+    // 1024 samples at a held speed, then 1024 more at another, advanced in blocks of
+    // different sizes (each block a fresh `advance` call on the carried state).
+    let run = |split: &[usize]| {
+        let sim = Simulator::new(&system, 256);
         let mut s = SimState::default();
         let mut out = Vec::new();
-        sim.advance(&mut s, &ramp(1000.0, 1100.0), dt, 512, |y| out.push(*y));
-        sim.advance(&mut s, &ramp(1100.0, 1200.0), dt, 512, |y| out.push(*y));
+        for rpm in [1000.0, 1100.0] {
+            assert_eq!(split.iter().sum::<usize>(), 1024);
+            for &n in split {
+                sim.advance(&mut s, &held(rpm), dt, n, |y| out.push(*y));
+            }
+        }
         (s, out)
     };
-    let (a, b) = (run(), run());
-    assert_eq!(a.0, b.0);
-    assert_eq!(a.1, b.1);
-    assert!(a.1.iter().all(|y| y.iter().all(|v| v.is_finite())));
+    let reference = run(&[512, 512]);
+    let again = run(&[512, 512]);
+    assert_eq!(again.0, reference.0);
+    assert_eq!(again.1, reference.1);
+    assert_eq!(reference.1.len(), 2048);
+    assert!(reference.1.iter().all(|y| y.iter().all(|v| v.is_finite())));
+    // Per channel: the largest difference relative to the channel's largest magnitude.
+    let worst = |got: &[[f64; 12]]| -> f64 {
+        (0..12)
+            .map(|c| {
+                let scale = reference.1.iter().fold(0.0f64, |m, y| m.max(y[c].abs()));
+                let diff = got
+                    .iter()
+                    .zip(&reference.1)
+                    .fold(0.0f64, |m, (a, b)| m.max((a[c] - b[c]).abs()));
+                if scale > 0.0 {
+                    diff / scale
+                } else {
+                    diff
+                }
+            })
+            .fold(0.0, f64::max)
+    };
+    let tens: Vec<usize> = [100; 10].into_iter().chain([24]).collect();
+    for split in [&[1024][..], &[256, 256, 512], &[1, 511, 300, 212], &tens] {
+        let other = run(split);
+        // Time and mesh phase are sums over the blocks: equal to rounding.
+        let (t, phase) = (other.0.time, other.0.phase);
+        assert!(
+            (t - reference.0.time).abs() <= 1e-12,
+            "split {split:?}: t {t}"
+        );
+        assert!(
+            (phase - reference.0.phase).abs() <= 1e-9,
+            "split {split:?}: {phase}"
+        );
+        assert_eq!(other.1.len(), reference.1.len());
+        let w = worst(&other.1);
+        eprintln!("split {split:?}: worst relative difference {w:e}");
+        assert!(
+            w <= TOLERANCE,
+            "split {split:?}: outputs differ by {w:e} of their scale"
+        );
+    }
 }
 
 #[test]

@@ -41,6 +41,10 @@ pub struct PlayArgs {
 pub struct ProbeArgs {
     #[arg(long, default_value_t = 0.0)]
     publish: f64,
+    /// Publish exactly this many messages at --rate (instead of for --publish seconds),
+    /// however long that takes.
+    #[arg(long)]
+    count: Option<u64>,
     #[arg(long, default_value_t = 100.0)]
     rate: f64,
     #[arg(long, default_value_t = 4875.0)]
@@ -142,6 +146,7 @@ pub fn run_probe(a: &ProbeArgs) -> crate::Result<()> {
     }
     let o = ProbeOptions {
         publish_s: a.publish,
+        count: a.count,
         rate_hz: a.rate,
         speed_rpm: a.speed,
         ramp_to_rpm: a.ramp_to,

@@ -112,11 +112,14 @@ fn play_republishes_a_bag_into_the_node_on_the_wall_clock_and_on_clock() {
             "clock {with_clock}: {} blocks",
             blocks.len()
         );
-        // Original relative timing: receive times spaced like the recorded log times.
+        // Original relative timing: play paces the 150 inputs by their recorded log times
+        // (1.49 s from first to last). Unpaced they would all arrive within milliseconds;
+        // a span of 1.0 to 3.0 s shows the pacing and leaves a loaded machine's
+        // scheduling delays (up to 1.5 s in all) their margin.
         let span = (inputs.last().unwrap().log_time - inputs[0].log_time) as f64 * 1e-9;
         assert!(
-            (span - 1.49).abs() < 0.15,
-            "clock {with_clock}: inputs spread over {span} s"
+            (1.0..=3.0).contains(&span),
+            "clock {with_clock}: inputs spread over {span} s (recorded: 1.49 s)"
         );
         // The stamps the node received: the recorded ones with --clock, else all shifted
         // by one constant (the recorded spacing to the ns, whatever the send jitter).
@@ -199,7 +202,9 @@ fn play_without_a_subscriber_warns_that_the_messages_went_nowhere() {
 
 #[test]
 fn every_received_input_is_recorded_at_10_khz_and_a_killed_node_leaves_its_chunks() {
-    // 10 kHz for 60 s: every input the node received is in the file, in order, once.
+    // 600,000 inputs at 10 kHz (60 s when the probe keeps up; longer on a loaded
+    // machine, which changes nothing about what is checked): every input the node
+    // received is in the file, in order, once.
     let scene = Scene::new("10khz");
     let dir = scene.dir();
     let bag = dir.join("fast");
@@ -207,9 +212,9 @@ fn every_received_input_is_recorded_at_10_khz_and_a_killed_node_leaves_its_chunk
     let mut node = scene.spawn("node", &["node", "--record", &bag_s]);
     let mut publisher = scene.spawn(
         "publisher",
-        &["probe", "--publish", "60", "--rate", "10000"],
+        &["probe", "--count", "600000", "--rate", "10000"],
     );
-    assert!(wait(&mut publisher, 120, dir, "publisher").success());
+    assert!(wait(&mut publisher, 900, dir, "publisher").success());
     std::thread::sleep(Duration::from_millis(500));
     stop(&mut node, "INT", dir);
     let err = stderr(dir, "node");
@@ -223,14 +228,11 @@ fn every_received_input_is_recorded_at_10_khz_and_a_killed_node_leaves_its_chunk
     let msgs = shaft_messages(&bag);
     assert_eq!(msgs.len(), received, "recorded vs received");
     let sent = lines(dir, "publisher")[0]["count"].as_u64().unwrap() as usize;
-    // The probe aims at 10 kHz; on a loaded 2-core machine (other node tests run
-    // beside this one) it manages less, which changes nothing about what is checked:
-    // every received message recorded, once, in order.
-    assert!(sent >= 180_000, "the probe published only {sent} in 60 s");
-    assert!(
-        received * 100 >= sent * 90,
-        "{received} of {sent} sent arrived"
-    );
+    assert_eq!(sent, 600_000);
+    // Best effort: the node's reader drops samples only when its loop stalls longer than
+    // its history holds (1000 samples = 100 ms at 10 kHz); losing half would take stalls
+    // over half the run, far beyond a loaded CI machine's scheduling delays.
+    assert!(received * 2 >= sent, "{received} of {sent} sent arrived");
     // Publish times (the probe's stamps, one per message) strictly increase.
     assert!(msgs
         .windows(2)

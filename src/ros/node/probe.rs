@@ -29,6 +29,8 @@ use crate::session::topics::{self as qos, TopicNames};
 pub struct ProbeOptions {
     /// Publish for this long, s (0 = do not publish).
     pub publish_s: f64,
+    /// Publish exactly this many messages instead (however long that takes at `rate_hz`).
+    pub count: Option<u64>,
     /// Publish rate, Hz.
     pub rate_hz: f64,
     /// Speed at the start and the end of the publishing, rpm (linear in between).
@@ -60,6 +62,13 @@ pub struct ProbeOptions {
     pub watch_pid: Option<u32>,
     /// Topic names.
     pub names: TopicNames,
+}
+
+impl ProbeOptions {
+    /// Whether it publishes speed inputs (for a time or a count).
+    fn publishes(&self) -> bool {
+        self.publish_s > 0.0 || self.count.is_some_and(|n| n > 0)
+    }
 }
 
 fn line(v: serde_json::Value) {
@@ -160,7 +169,7 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
     // Discovery.
     let t_disc = Instant::now();
     while t_disc.elapsed() < Duration::from_secs(10) && !stop.load(Ordering::Relaxed) {
-        let ready = (o.publish_s <= 0.0 && o.latency_steps == 0)
+        let ready = (!o.publishes() && o.latency_steps == 0)
             || shaft.get_subscription_count(&node) > 0
             || joint.get_subscription_count(&node) > 0;
         if ready {
@@ -222,7 +231,7 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
         }
     }
 
-    if o.bad && o.publish_s > 0.0 {
+    if o.bad && o.publishes() {
         let mut p = SurfaceProfile {
             header: Header::new(Time::from_nanos(wall_ns() as i64), "gear"),
             gear: SurfaceProfile::PINION,
@@ -258,7 +267,11 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
             break;
         }
         let el = start.elapsed().as_secs_f64();
-        if !latency_mode && el >= total {
+        let done = match o.count {
+            Some(n) => k >= n && el >= o.listen_s,
+            None => el >= total,
+        };
+        if !latency_mode && done {
             break;
         }
         if latency_mode && step >= o.latency_steps && step_sent.is_none() {
@@ -267,7 +280,7 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
         if latency_mode && el > 120.0 {
             break;
         }
-        let publishing = latency_mode || el < o.publish_s;
+        let publishing = latency_mode || o.count.map_or(el < o.publish_s, |n| k < n);
         if publishing && start.elapsed() >= period * k as u32 {
             let mut speed = match o.ramp_to_rpm {
                 Some(end) if o.publish_s > 0.0 => {
@@ -409,7 +422,7 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
         }
         std::thread::sleep(Duration::from_micros(500).min(period / 4));
     }
-    if o.publish_s > 0.0 {
+    if o.publishes() {
         line(json!({"kind": "published", "count": k}));
     }
     if o.echo.is_some() {
