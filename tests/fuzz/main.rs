@@ -1,0 +1,75 @@
+//! Fuzzing of every decoder and parser that takes outside bytes (harnesses in
+//! [`harnesses`], the mutational driver in [`driver`]).
+//!
+//! `cargo test --release --test fuzz` is the fixed-seed smoke run (seed 13, a bounded
+//! number of mutants per harness, well under a minute on 2 cores). Longer runs use the
+//! same harnesses:
+//!
+//!     GEARNOISE_FUZZ_CASES=1000000 GEARNOISE_FUZZ_SEED=7 GEARNOISE_FUZZ_ONLY=cdr_typed \
+//!         cargo test --release --test fuzz -- --nocapture
+//!
+//! Each harness prints its cases, corpus size, slowest case and crashes; a crash fails
+//! the run with the minimised input (hex), to be added to `tests/fuzz/crashers/<harness>/`
+//! once fixed: every file there is replayed by `crashers_stay_fixed`.
+
+mod driver;
+mod harnesses;
+
+use std::time::Duration;
+
+/// Smoke-run mutants per harness (recovering writes a bag per case: fewer).
+fn smoke_cases(name: &str) -> u64 {
+    match name {
+        "mcap_recover" => 1_500,
+        "mcap_read" => 6_000,
+        _ => 20_000,
+    }
+}
+
+fn env_u64(key: &str) -> Option<u64> {
+    std::env::var(key).ok().and_then(|v| v.trim().parse().ok())
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[test]
+fn every_harness_survives_its_mutants() {
+    let seed = env_u64("GEARNOISE_FUZZ_SEED").unwrap_or(13);
+    let only = std::env::var("GEARNOISE_FUZZ_ONLY").ok();
+    // A wall-clock cap per harness, so a slow machine ends the smoke run in bounded time
+    // (the cases done are printed; the mutants are the same, only fewer).
+    let budget = Duration::from_secs(env_u64("GEARNOISE_FUZZ_SECONDS").unwrap_or(20));
+    std::panic::set_hook(Box::new(|_| {}));
+    let mut failures = Vec::new();
+    for h in harnesses::all() {
+        if only.as_deref().is_some_and(|o| o != h.name) {
+            continue;
+        }
+        let cases = env_u64("GEARNOISE_FUZZ_CASES").unwrap_or_else(|| smoke_cases(h.name));
+        let out = driver::fuzz(&h, cases, seed, budget);
+        println!(
+            "{:<14} {:>9} cases in {:>7.1} s, corpus {} ({} bytes), slowest {:.1} ms ({} bytes), {} crash(es)",
+            h.name,
+            out.cases,
+            out.elapsed.as_secs_f64(),
+            h.corpus.len(),
+            h.corpus.iter().map(Vec::len).sum::<usize>(),
+            out.slowest.0.as_secs_f64() * 1e3,
+            out.slowest.1,
+            out.crashes.len()
+        );
+        assert!(out.cases >= h.corpus.len() as u64);
+        for (input, msg) in out.crashes {
+            failures.push(format!(
+                "{}: {msg}\n  input ({} bytes): {}",
+                h.name,
+                input.len(),
+                hex(&input)
+            ));
+        }
+    }
+    let _ = std::panic::take_hook();
+    assert!(failures.is_empty(), "crashes:\n{}", failures.join("\n"));
+}
