@@ -2,8 +2,10 @@
 # Soak run of the node (not run in CI): `gearnoise node --record` with a subscriber and a
 # 100 Hz ShaftState publisher for SECONDS (default 3600), inside a network namespace of its
 # own (DDS multicast never leaves it). Prints one JSON object: the node's RSS (first and
-# last minute, least-squares slope in MB/h, from 1 Hz samples after a 30 s warm-up), blocks
-# published vs expected (SECONDS x 100 at 10 ms blocks), inputs published vs received vs
+# last minute, least-squares slope in MB/h, from 1 Hz samples after a warm-up of 300 s or a
+# quarter of the run if shorter, and the mean of every minute), blocks
+# published vs expected (SECONDS x 100 at 10 ms blocks, +50 while the last input holds for
+# node.input_timeout_s), inputs published vs received vs
 # recorded (lost inputs), and the bag's size.
 #
 # usage (as root): scripts/soak.sh [SECONDS] [GEARNOISE]   (GEARNOISE: target/release/gearnoise)
@@ -44,7 +46,8 @@ m = re.search(r"stopped after (\d+) blocks; (\d+) inputs received", err)
 blocks, received = (int(m.group(1)), int(m.group(2))) if m else (None, None)
 meta = open(f"{d}/bag/metadata.yaml").read()
 rec = re.search(r"name: /drive/shaft_state[\s\S]*?message_count: (\d+)", meta)
-steady = rss[30:] or rss
+warm = int(min(300, seconds / 4))
+steady = rss[warm:] or rss
 n = len(steady)
 xs = range(n)
 mx, my = (n - 1) / 2, sum(steady) / n
@@ -56,6 +59,8 @@ print(json.dumps({
     "rss_mb_last_minute": round(sum(steady[-60:]) / len(steady[-60:]) / 1024, 2),
     "rss_mb_min_max": [round(min(steady) / 1024, 2), round(max(steady) / 1024, 2)],
     "rss_slope_mb_per_hour": round(slope * 3600 / 1024, 3),
+    "rss_warm_up_s": warm,
+    "rss_mb_per_minute": [round(sum(rss[i:i + 60]) / len(rss[i:i + 60]) / 1024, 2) for i in range(0, len(rss), 60)],
     "blocks_computed": blocks,
     "blocks_expected": int(seconds * 100),
     "vibration_received_by_subscriber": kinds.get("vibration", 0),

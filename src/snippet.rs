@@ -2,6 +2,11 @@
 //! one-line messages: `/diagnostics`, `/rosout`, error lines. Whatever the input's size,
 //! the quote stays short and prints no control characters.
 
+/// Longest quote of outside text in a message (a rejected value, a reason), bytes.
+pub const MAX_QUOTE_BYTES: usize = 240;
+/// Longest quote of an outside name (a field), bytes.
+pub const MAX_NAME_BYTES: usize = 64;
+
 /// At most about `max_bytes` bytes of `text`, control characters escaped (`\u{1b}`, `\n`);
 /// when `text` is cut, `…(N bytes)` follows, N the length of the whole text.
 pub fn snippet(text: &str, max_bytes: usize) -> String {

@@ -70,7 +70,7 @@ pub fn split_payload(payload: &[u8]) -> RosResult<Body<'_>> {
             exact: false,
         });
     }
-    let bytes = if payload.len() % 4 == 0 {
+    let bytes = if payload.len().is_multiple_of(4) {
         body.len()
             .checked_sub(pad)
             .map(|n| &body[..n])
@@ -80,7 +80,7 @@ pub fn split_payload(payload: &[u8]) -> RosResult<Body<'_>> {
                     body.len()
                 ))
             })?
-    } else if (payload.len() + pad) % 4 == 0 {
+    } else if (payload.len() + pad).is_multiple_of(4) {
         body
     } else {
         return Err(RosError::Payload(format!(

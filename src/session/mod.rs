@@ -32,7 +32,7 @@ use crate::ros::{
     from_cdr_payload, HarmonicSpl, JointState, ParameterEvent, RosMessage, ShaftState,
     SurfaceProfile, Time, VibrationBlock,
 };
-use crate::snippet::snippet;
+use crate::snippet::{snippet, MAX_NAME_BYTES, MAX_QUOTE_BYTES};
 
 /// Settings of a session, from the `node.*` parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -191,11 +191,6 @@ pub struct Emitted {
     pub at_ns: u64,
     pub output: Output,
 }
-
-/// Longest quote of a rejection's reason (which may quote the rejected value), bytes.
-pub const MAX_REASON_BYTES: usize = 240;
-/// Longest rejected field name, bytes.
-pub const MAX_FIELD_BYTES: usize = 64;
 
 /// A rejected input: counted, reported, and without effect on the model.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -459,15 +454,15 @@ impl Session {
             *self
                 .health
                 .rejected
-                .entry(format!("{kind}.{}", snippet(&field, MAX_FIELD_BYTES)))
+                .entry(format!("{kind}.{}", snippet(&field, MAX_NAME_BYTES)))
                 .or_insert(0) += 1;
             // The reason may quote the offending value, of any length: bounded here, so
             // /diagnostics, /rosout and the recording quote at most a snippet of it.
             self.rejections.push(Rejected {
                 receive_ns: r.receive_ns,
                 topic_kind: kind,
-                field: snippet(&field, MAX_FIELD_BYTES),
-                reason: snippet(&reason, MAX_REASON_BYTES),
+                field: snippet(&field, MAX_NAME_BYTES),
+                reason: snippet(&reason, MAX_QUOTE_BYTES),
             });
         }
     }

@@ -223,7 +223,10 @@ impl LiveCompare {
 
     fn reject(&mut self, why: String) {
         self.stats.bad += 1;
-        self.stats.last_bad = Some(crate::snippet::snippet(&why, 240));
+        self.stats.last_bad = Some(crate::snippet::snippet(
+            &why,
+            crate::snippet::MAX_QUOTE_BYTES,
+        ));
     }
 
     /// One measured message (its CDR payload, or why it could not be decoded) received at

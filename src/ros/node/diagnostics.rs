@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use crate::ros::{DiagnosticArray, DiagnosticStatus, Header, KeyValue, Time};
 use crate::session::{Health, Rejected};
-use crate::snippet::snippet;
+use crate::snippet::{snippet, MAX_NAME_BYTES, MAX_QUOTE_BYTES};
 
 /// Name of the node's diagnostic status.
 pub const STATUS_NAME: &str = "gearnoise: virtual sensor";
@@ -66,15 +66,12 @@ impl LoopStats {
     }
 }
 
-/// Longest quote of outside text (a field, a reason, a decoder's complaint), bytes.
-const MAX_QUOTE_BYTES: usize = 240;
-
 /// `kind.field: reason` of a rejection, field and reason bounded and escaped.
 fn quote(r: &Rejected) -> String {
     format!(
         "{}.{}: {}",
         r.topic_kind,
-        snippet(&r.field, 64),
+        snippet(&r.field, MAX_NAME_BYTES),
         snippet(&r.reason, MAX_QUOTE_BYTES)
     )
 }
@@ -189,14 +186,16 @@ mod tests {
 
     #[test]
     fn a_huge_rejection_reason_is_bounded_in_message_and_values() {
-        let mut stats = LoopStats::default();
-        stats.rejected = 1;
-        stats.last_rejection = Some(Rejected {
-            receive_ns: 0,
-            topic_kind: "surface_profile",
-            field: "x".repeat(1 << 20),
-            reason: "\u{7}y".repeat(1 << 19),
-        });
+        let mut stats = LoopStats {
+            rejected: 1,
+            last_rejection: Some(Rejected {
+                receive_ns: 0,
+                topic_kind: "surface_profile",
+                field: "x".repeat(1 << 20),
+                reason: "\u{7}y".repeat(1 << 19),
+            }),
+            ..LoopStats::default()
+        };
         stats.undecodable_messages(1, Some("z".repeat(1 << 20)));
         let s = status(&stats);
         assert_eq!(s.level, DiagnosticStatus::WARN);
