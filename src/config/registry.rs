@@ -215,7 +215,7 @@ const ANALYSIS: &[ParamSpec] = &[
         "-",
         Kind::Choice(&["physical", "modal"]),
         W("physical"),
-        "LTI damping: physical (bearing and mesh dampers) or modal",
+        "damping: physical (bearing and mesh dampers) or modal (constant C from the mean-stiffness modes, thesis eq. 29; LTI and LTV)",
     ),
     p(
         "analysis.modal_damping_ratio",

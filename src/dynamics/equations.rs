@@ -85,10 +85,14 @@ pub fn motion(
     let delta0 = z[XI] + z[X_P] - z[X_G];
     let rate0 = zd[XI] + zd[X_P] - zd[X_G];
     let gate = if forcing { 1.0 } else { 0.0 };
+    // Modal damping (docs/model.md §7) replaces the dampers' c δ̇ by −C q̇ below;
+    // the mesh dampers keep their share −c_i ė_i of the excitation.
+    let modal = system.ltv_modal_damping.as_ref();
+    let damper_rate = if modal.is_some() { 0.0 } else { rate0 };
     let (mut sn, mut sf, mut sxp, mut sxg) = (0.0, 0.0, 0.0, 0.0);
     for p in coeffs.pairs() {
         let delta = delta0 - gate * p.e;
-        let rate = rate0 - gate * p.e_rate;
+        let rate = damper_rate - gate * p.e_rate;
         let mut n = p.k * delta + p.c * rate;
         if system.contact_loss && (delta <= 0.0 || n < 0.0) {
             n = 0.0;
@@ -101,17 +105,35 @@ pub fn motion(
     }
     let torque_p = gate * torque_nm;
     let torque_g = torque_p * rbg / rbp;
-    let theta_acc_p = (torque_p - rbp * sn - sxp) / system.inertia_p;
-    let theta_acc_g = (-torque_g + rbg * sn + sxg) / system.inertia_g;
+    let b = &system.bearings;
+    let mut theta_acc_p = (torque_p - rbp * sn - sxp) / system.inertia_p;
+    let mut theta_acc_g = (-torque_g + rbg * sn + sxg) / system.inertia_g;
     let mut acc = [0.0; DOF];
-    acc[XI] = rbp * theta_acc_p - rbg * theta_acc_g;
-    if six {
-        let b = &system.bearings;
-        acc[Y_P] = (-b.cy_p * zd[Y_P] - b.ky_p * z[Y_P] - sf) / system.mass_p;
-        acc[X_P] = (-b.cx_p * zd[X_P] - b.kx_p * z[X_P] - sn) / system.mass_p;
-        acc[X_G] = (-b.cx_g * zd[X_G] - b.kx_g * z[X_G] + sn) / system.mass_g;
-        acc[Y_G] = (-b.cy_g * zd[Y_G] - b.ky_g * z[Y_G] + sf) / system.mass_g;
+    match modal {
+        None => {
+            if six {
+                acc[Y_P] = (-b.cy_p * zd[Y_P] - b.ky_p * z[Y_P] - sf) / system.mass_p;
+                acc[X_P] = (-b.cx_p * zd[X_P] - b.kx_p * z[X_P] - sn) / system.mass_p;
+                acc[X_G] = (-b.cx_g * zd[X_G] - b.kx_g * z[X_G] + sn) / system.mass_g;
+                acc[Y_G] = (-b.cy_g * zd[Y_G] - b.ky_g * z[Y_G] + sf) / system.mass_g;
+            }
+        }
+        Some(m) => {
+            // −M⁻¹ C q̇ for q = [y_p, x_p, θ_p, θ_g, x_g, y_g].
+            let d = m
+                .gain
+                .map(|row| row.iter().zip(zd).map(|(g, v)| g * v).sum::<f64>());
+            theta_acc_p += d[2];
+            theta_acc_g += d[3];
+            if six {
+                acc[Y_P] = (-b.ky_p * z[Y_P] - sf) / system.mass_p + d[0];
+                acc[X_P] = (-b.kx_p * z[X_P] - sn) / system.mass_p + d[1];
+                acc[X_G] = (-b.kx_g * z[X_G] + sn) / system.mass_g + d[4];
+                acc[Y_G] = (-b.ky_g * z[Y_G] + sf) / system.mass_g + d[5];
+            }
+        }
     }
+    acc[XI] = rbp * theta_acc_p - rbg * theta_acc_g;
     Motion {
         acc,
         theta_acc_p,

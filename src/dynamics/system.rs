@@ -1,6 +1,8 @@
 //! The gear system of MODEL.md §6: masses, inertias, bearings and the mesh,
 //! with the analysis switches (freeze, contact loss, excitation).
 
+use super::equations::DOF;
+use super::lti::ltv_modal_damping;
 use crate::config::ParamSet;
 use crate::error::Result;
 use crate::excitation::MeshModel;
@@ -85,13 +87,31 @@ impl ModelKind {
     }
 }
 
-/// LTI damping choice (`analysis.damping`).
+/// Damping choice (`analysis.damping`): of the LTI models, and of the LTV
+/// models through [`ModalDamping`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LtiDamping {
     /// Bearing and mesh dampers as in the LTV model.
     Physical,
     /// C = M Φ diag(2 ζ_r ω_r) Φᵀ M with mass-normalised modes.
     Modal { ratio: f64 },
+}
+
+/// The constant damping of the LTV models under `analysis.damping = modal`
+/// (the thesis's eq. 29; docs/model.md §7): C = M Φ diag(2 ζ_r ω_r) Φᵀ M from
+/// the mean-stiffness modes of the LTI with the same parameters, replacing the
+/// bearing dampers and the mesh dampers' c_i δ̇ in the equations of motion (the
+/// mesh dampers' share c_i ė_i of the excitation is kept, as in the modal LTI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModalDamping {
+    /// ζ_r of every elastic mode (the rigid-body mode gets none).
+    pub ratio: f64,
+    /// `gain[j][k]`: the damping acceleration of coordinate j of
+    /// q = [y_p, x_p, θ_p, θ_g, x_g, y_g] per unit rate k of the elastic
+    /// coordinates z = [y_p, x_p, ξ, x_g, y_g], −M⁻¹ C T with T the map ż → q̇
+    /// orthogonal to the rigid-body mode (C annihilates it). 1/s for the
+    /// translations, rad/(m·s) for the rotations.
+    pub gain: [[f64; DOF]; 6],
 }
 
 /// Everything the dynamic models need (MODEL.md §6–§7). SI units.
@@ -110,6 +130,9 @@ pub struct GearSystem {
     pub excitation: Excitation,
     pub model: ModelKind,
     pub lti_damping: LtiDamping,
+    /// The LTV models' modal damping, when `analysis.damping = modal` and the
+    /// model is an LTV (None: physical bearing and mesh dampers).
+    pub ltv_modal_damping: Option<ModalDamping>,
     /// Mean |μ| over a mesh cycle at the reference operating point: the value
     /// held when friction is frozen in the LTV models.
     pub mean_friction: f64,
@@ -165,7 +188,7 @@ impl GearSystem {
         let omega = crate::gear::rpm_to_rad_per_s(p.f64("operating.speed_rpm"));
         let torque = p.f64("operating.torque_nm");
         let mean_friction = mean_abs_friction(&mesh, omega, torque);
-        Ok(GearSystem {
+        let mut system = GearSystem {
             mesh,
             mass_p,
             mass_g,
@@ -183,7 +206,12 @@ impl GearSystem {
             } else {
                 p.f64("friction.mu0")
             },
-        })
+            ltv_modal_damping: None,
+        };
+        if let (false, LtiDamping::Modal { ratio }) = (model.is_lti(), lti_damping) {
+            system.ltv_modal_damping = Some(ltv_modal_damping(&system, ratio));
+        }
+        Ok(system)
     }
 }
 

@@ -73,10 +73,14 @@ fn side_index(side: GearSide) -> usize {
 }
 
 impl ToothBasis {
-    /// Whether the split applies: a linear model (no contact loss) whose
+    /// Whether the split applies: a linear model (no contact loss) with
+    /// physical damping whose
     /// per-tooth forcing, if any, is a sine undulation under the Δh excitation.
     pub fn supports(system: &GearSystem) -> bool {
-        if system.contact_loss {
+        // The stage grid's rows hold one bearing damper per coordinate
+        // (z̈_r ∝ ż_r): the full modal damping matrix of the LTV
+        // (`analysis.damping = modal`) goes through the RK4 path instead.
+        if system.contact_loss || system.ltv_modal_damping.is_some() {
             return false;
         }
         let surfaces = [&system.mesh.pinion_surface, &system.mesh.gear_surface];

@@ -29,7 +29,7 @@ pub mod modes;
 
 pub use frf::{lti_response, BearingForces, LtiModel, LtiResponse};
 pub use matrices::{LtiMatrices, OneDofLti, COORDINATES, COORDINATE_UNITS};
-pub use modes::{natural_frequencies, Modes, SixDofModes};
+pub use modes::{ltv_modal_damping, natural_frequencies, Modes, SixDofModes};
 
 /// Complex numbers used for the frequency responses (nalgebra's re-export of
 /// `num_complex::Complex`).

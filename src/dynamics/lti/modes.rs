@@ -6,6 +6,8 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
 
 use super::matrices::{OneDofLti, TG, TP, XG, XP, YG, YP};
+use crate::dynamics::equations::{DOF, XI, X_G, X_P, Y_G, Y_P};
+use crate::dynamics::system::ModalDamping;
 use crate::dynamics::{GearSystem, LtiDamping};
 
 /// The modes of the undamped symmetric 6DOF problem (K_b + k̄ v vᵀ) φ = ω² M φ.
@@ -167,4 +169,52 @@ pub fn natural_frequencies(system: &GearSystem) -> Modes {
         mode_shapes,
         energy_fractions: modes.energy_fractions(&mass),
     }
+}
+
+/// The LTV models' constant modal damping (thesis eq. 29; docs/model.md §7):
+/// C = M Φ diag(2 ζ_r ω_r) Φᵀ M from the mean-stiffness modes with ζ_r =
+/// `ratio` on every elastic mode: the six 6DOF modes, or for the 1DOF model its
+/// single torsional mode Φ = [0, 0, r_bp/J_p, −r_bg/J_g, 0, 0]ᵀ/√Γ₀ at
+/// ω₁ = sqrt(k̄ Γ₀), Γ₀ = r_bp²/J_p + r_bg²/J_g (so ξ̈ gets −2 ζ_r ω₁ ξ̇,
+/// the 1DOF LTI's modal damper). Returned as the acceleration gain −M⁻¹ C T
+/// on the elastic rates (m, rad per s² per m/s).
+pub fn ltv_modal_damping(system: &GearSystem, ratio: f64) -> ModalDamping {
+    let pair = &system.mesh.pair;
+    let (rp, rg) = (pair.base_radius_p, pair.base_radius_g);
+    let (jp, jg) = (system.inertia_p, system.inertia_g);
+    let mass = Matrix6::from_diagonal(&Vector6::new(
+        system.mass_p,
+        system.mass_p,
+        jp,
+        jg,
+        system.mass_g,
+        system.mass_g,
+    ));
+    let gamma0 = rp * rp / jp + rg * rg / jg;
+    let damping = if system.model.is_six_dof() {
+        SixDofModes::of(system).modal_damping(&mass, |_| ratio)
+    } else {
+        let mut phi = Vector6::zeros();
+        phi[TP] = rp / jp / gamma0.sqrt();
+        phi[TG] = -rg / jg / gamma0.sqrt();
+        let omega = (system.mesh.mean_stiffness * gamma0).sqrt();
+        let m_phi = mass * phi;
+        m_phi * m_phi.transpose() * (2.0 * ratio * omega)
+    };
+    // T: ż → q̇, ξ̇ spread over θ̇_p, θ̇_g M-orthogonally to the rigid-body mode.
+    let mut t = nalgebra::Matrix6x5::zeros();
+    for (q, z) in [(YP, Y_P), (XP, X_P), (XG, X_G), (YG, Y_G)] {
+        t[(q, z)] = 1.0;
+    }
+    t[(TP, XI)] = rp / (jp * gamma0);
+    t[(TG, XI)] = -rg / (jg * gamma0);
+    let inverse_mass = Matrix6::from_diagonal(&mass.diagonal().map(|m| 1.0 / m));
+    let per_rate = inverse_mass * damping * t;
+    let mut gain = [[0.0; DOF]; 6];
+    for (j, row) in gain.iter_mut().enumerate() {
+        for (k, g) in row.iter_mut().enumerate() {
+            *g = -per_rate[(j, k)];
+        }
+    }
+    ModalDamping { ratio, gain }
 }
