@@ -22,5 +22,6 @@ pub mod recording;
 pub mod reports;
 pub mod ros;
 pub mod session;
+pub mod validation;
 
 pub use error::{Error, Result};

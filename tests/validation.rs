@@ -153,6 +153,24 @@ fn mu0_doubling_in_the_lti_raises_l_py_by_about_6_db() {
     }
 }
 
+/// Section 5.2 in the default 6DOF LTV: doubling μ0 raises L_py by about
+/// 6 dB and leaves L_px nearly unchanged (the friction torque's μ tan α_w share).
+#[test]
+fn mu0_doubling_in_the_ltv_raises_l_py_6_db_and_leaves_l_px() {
+    let a = report(&[]);
+    let b = report(&["friction.mu0=0.08"]);
+    for (x, y) in a.harmonics.iter().zip(&b.harmonics) {
+        let (lx, ly) = (x.spl_db.unwrap(), y.spl_db.unwrap());
+        let (dx, dy) = (ly.x - lx.x, ly.y - lx.y);
+        assert!(
+            (dy - 6.0206).abs() < 0.3,
+            "harmonic {:?}: ΔL_py = {dy}",
+            x.n
+        );
+        assert!(dx.abs() < 1.0, "harmonic {:?}: ΔL_px = {dx}", x.n);
+    }
+}
+
 #[test]
 fn sinusoidal_harmonic_n_raises_mainly_harmonic_n() {
     let smooth = report(&[]);

@@ -13,6 +13,7 @@ mod params;
 mod progress;
 mod replay;
 mod sweep;
+mod validate;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -69,7 +70,12 @@ enum Command {
     Reindex(replay::ReindexArgs),
     /// Print the parameter reference (Markdown) or the full default parameter file (YAML).
     Params(params::ParamsArgs),
+    /// The model against the thesis's published numbers; exit status 1 when a row leaves its tolerance.
+    Validate(validate::ValidateArgs),
 }
+
+/// Exit code of `validate` when a row leaves its stated tolerance.
+pub const EXIT_VALIDATION_FAILED: u8 = 1;
 
 /// Parameter sources shared by every command.
 #[derive(Debug, Args, Clone)]
@@ -187,6 +193,16 @@ pub fn main() -> ExitCode {
         eprintln!("gearnoise: error: --ros-args: accepted only by `gearnoise node`");
         return ExitCode::from(EXIT_BAD_INPUT);
     }
+    if let Command::Validate(args) = &cli.command {
+        return match validate::run(args) {
+            Ok(report) if report.pass => ExitCode::SUCCESS,
+            Ok(_) => ExitCode::from(EXIT_VALIDATION_FAILED),
+            Err(e) => {
+                eprintln!("gearnoise: error: {e}");
+                ExitCode::from(EXIT_BAD_INPUT)
+            }
+        };
+    }
     let result = match cli.command {
         Command::Node(args) => node::run_node(&args, &ros),
         Command::Play(args) => node::run_play(&args),
@@ -202,6 +218,7 @@ pub fn main() -> ExitCode {
         Command::Replay(args) => replay::replay(&args),
         Command::Recover(args) => replay::recover_bag(&args),
         Command::Reindex(args) => replay::reindex_bag(&args),
+        Command::Validate(_) => Ok(()), // handled above
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
