@@ -24,5 +24,6 @@ pub mod reports;
 pub mod ros;
 pub mod session;
 pub mod snippet;
+pub mod validation;
 
 pub use error::{Error, Result};
