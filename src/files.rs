@@ -48,12 +48,17 @@ fn too_large(max_bytes: u64) -> String {
 /// `text` for an error message: escaped (no control characters or line
 /// breaks), cut to [`SNIPPET_CHARS`] characters with `…` when longer.
 pub fn snippet(text: &str) -> String {
+    snippet_of(text, SNIPPET_CHARS)
+}
+
+/// [`snippet`] cut to `max_chars` characters.
+pub fn snippet_of(text: &str, max_chars: usize) -> String {
     let mut out: String = text
         .chars()
-        .take(SNIPPET_CHARS)
+        .take(max_chars)
         .flat_map(char::escape_debug)
         .collect();
-    if text.chars().nth(SNIPPET_CHARS).is_some() {
+    if text.chars().nth(max_chars).is_some() {
         out.push('…');
     }
     out

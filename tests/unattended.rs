@@ -287,3 +287,39 @@ fn deeply_nested_yaml_is_refused_before_parsing() {
         &["metadata.yaml", "nested deeper than 64"],
     );
 }
+
+/// `recover` does not pass on a metadata record the data CRC no longer
+/// vouches for: one flipped byte in the recorded `inertia.pinion.mass_kg`
+/// (0.32 → 0.38) is dropped with the record, and said so; a replay of the
+/// recovered bag does not run on the damaged value.
+#[test]
+fn recover_drops_metadata_records_a_failed_crc_leaves_unverified() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bag = tmp.path().join("flipped");
+    std::fs::create_dir(&bag).unwrap();
+    let mut bytes = std::fs::read("bags/runup/runup_0.mcap").unwrap();
+    let at = 1745;
+    let text = String::from_utf8_lossy(&bytes[at - 40..at + 10]).into_owned();
+    assert!(text.contains("inertia.pinion.mass_kg"), "{text}");
+    assert_eq!(bytes[at], b'2');
+    bytes[at] = b'8';
+    std::fs::write(bag.join("runup_0.mcap"), bytes).unwrap();
+    std::fs::copy("bags/runup/metadata.yaml", bag.join("metadata.yaml")).unwrap();
+    let rec = tmp.path().join("rec");
+    let o = run_within(&["recover", s(&bag), "-o", s(&rec)], 30).unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}");
+    assert!(
+        out.contains("`gearnoise/parameters`") && out.contains("dropped"),
+        "{out}"
+    );
+    assert!(BagReader::open(&rec)
+        .unwrap()
+        .metadata_record(gearnoise::session::recorded_params::PARAMETERS_RECORD)
+        .is_none());
+    let replayed = tmp.path().join("replayed");
+    let o = run_within(&["replay", s(&rec), "-o", s(&replayed)], 30).unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}");
+    assert!(out.contains("the bag holds none"), "{out}");
+}

@@ -167,12 +167,23 @@ impl Walker<'_> {
         if stored != 0 && stored != computed {
             let crc =
                 format!("data section CRC mismatch (stored {stored:08x}, computed {computed:08x})");
+            // Metadata records have no CRC of their own: after a mismatch
+            // they may be damaged (even when a failed chunk explains it),
+            // so none comes out of a tolerant read as if it were intact.
+            let dropped = match self.how {
+                Walk::Tolerant => dropped_metadata(idx),
+                _ => String::new(),
+            };
             match self.how {
                 // A failed chunk explains the mismatch, and is noted already.
-                Walk::Tolerant if self.chunk_damage => {}
+                Walk::Tolerant if self.chunk_damage => {
+                    if !dropped.is_empty() {
+                        idx.damage.push((at as u64, format!("{crc}: {dropped}")));
+                    }
+                }
                 Walk::Tolerant => idx.damage.push((
                     at as u64,
-                    format!("{crc}: a record outside the chunks (metadata, schema, channel, index) is damaged and was kept as read"),
+                    format!("{crc}: a record outside the chunks (metadata, schema, channel, index) is damaged; schemas and channels were kept as read{}{dropped}", if dropped.is_empty() { "" } else { ", " }),
                 )),
                 Walk::Strict => {
                     return Err((
@@ -316,4 +327,22 @@ pub(crate) fn scan(
     };
     walk(buf, &mut idx, how, release)?;
     Ok(idx)
+}
+
+/// Drops the metadata records of `idx` (after a data-section CRC mismatch)
+/// and says which, or "" when it had none.
+fn dropped_metadata(idx: &mut FileIndex) -> String {
+    // (The rosbag2 record is rewritten by every writer: not worth a word.)
+    let names: Vec<String> = std::mem::take(&mut idx.metadata)
+        .into_keys()
+        .filter(|n| n != super::ROSBAG2_METADATA_RECORD)
+        .map(|n| format!("`{}`", crate::files::snippet_of(&n, 64)))
+        .collect();
+    if names.is_empty() {
+        return String::new();
+    }
+    format!(
+        "the metadata records {} were dropped (no CRC of their own vouches for them)",
+        names.join(", ")
+    )
 }
