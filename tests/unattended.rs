@@ -323,3 +323,71 @@ fn recover_drops_metadata_records_a_failed_crc_leaves_unverified() {
     assert!(o.status.success(), "{out}");
     assert!(out.contains("the bag holds none"), "{out}");
 }
+
+/// SIGINT and SIGTERM end a long `demo` (no DDS) with a finished bag: footer,
+/// summary and metadata.yaml, read whole by the independent Python readers.
+#[test]
+fn an_interrupted_demo_leaves_a_finished_bag() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().unwrap();
+    for signal in ["INT", "TERM"] {
+        let out = tmp.path().join(format!("demo_{signal}"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
+            .args(["demo", "--seconds", "3600", "--out", s(&out)])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Until the recording has flushed its first chunks.
+        let file = out.join(format!("demo_{signal}_0.mcap"));
+        let deadline = Instant::now() + Duration::from_secs(60);
+        while std::fs::metadata(&file).map_or(0, |m| m.len()) < 100_000 {
+            assert!(Instant::now() < deadline, "no recording after 60 s");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        let kill = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let deadline = Instant::now() + Duration::from_secs(60);
+        while child.try_wait().unwrap().is_none() {
+            assert!(
+                Instant::now() < deadline,
+                "demo did not stop on SIG{signal}"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let o = child.wait_with_output().unwrap();
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "SIG{signal}: {text} {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(text.contains("interrupted"), "{text}");
+        assert!(out.join("metadata.yaml").is_file());
+        // The strict reader checks the footer and summary; then the Python readers.
+        let strict = gearnoise::recording::BagReader::open(&out).unwrap();
+        let n = strict.message_count();
+        assert!(n > 0);
+        let m = common::python::run_script("read_mcap.py", &[&file]);
+        let counted: u64 = m["counts"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|v| v.as_u64().unwrap())
+            .sum();
+        assert_eq!(counted, n, "{m}");
+        let r = common::python::run_script("read_rosbags.py", &[&out]);
+        let counted: u64 = r["reader_counts"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|v| v.as_u64().unwrap())
+            .sum();
+        assert_eq!(counted, n, "{r}");
+    }
+}

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use clap::Args;
 
 use super::ConfigArgs;
-use crate::demo::{rig_inputs, run_demo, DemoRun, RunUp, DEMO_EPOCH_NS};
+use crate::demo::{rig_inputs, run_demo_until, DemoRun, RunUp, DEMO_EPOCH_NS};
 use crate::plots::{line_chart_marked, Marker, Series};
 use crate::ros::node::outputs::OutputPublisher;
 use crate::ros::node::DdsEnv;
@@ -118,8 +118,11 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
     } else {
         None
     };
+    // SIGINT or SIGTERM end the run early with a finished bag, as the node does.
+    let stop = super::node::stop_flag()?;
+    let stopped = || stop.load(std::sync::atomic::Ordering::Relaxed);
     let start = Instant::now();
-    let run = run_demo(&params, &rig, Some(&mut recorder), |e| {
+    let run = run_demo_until(&params, &rig, Some(&mut recorder), stopped, |e| {
         if let Some(p) = dds.as_mut() {
             // Real time: an output goes out when its block ends on the rig's clock.
             let due = Duration::from_nanos(e.at_ns.saturating_sub(DEMO_EPOCH_NS));
@@ -134,6 +137,15 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
     }
     let wall = start.elapsed().as_secs_f64();
     let bag = recorder.finish()?;
+    if stopped() {
+        println!(
+            "interrupted after {:.1} s of wall time: bag {} finished ({} messages), no summary or plots",
+            wall,
+            bag.dir.display(),
+            bag.metadata.message_count
+        );
+        return Ok(());
+    }
     print!("{}", summary(&rig, &run));
     println!(
         "simulated {:.1} s in {:.1} s ({} vibration blocks, {} harmonic reports)",

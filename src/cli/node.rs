@@ -78,8 +78,9 @@ pub struct ProbeArgs {
     echo_bad: bool,
 }
 
-/// SIGINT and SIGTERM set the returned flag.
-fn stop_flag() -> crate::Result<Arc<AtomicBool>> {
+/// SIGINT and SIGTERM set the returned flag (the node and the demo finish
+/// their bag on it).
+pub(super) fn stop_flag() -> crate::Result<Arc<AtomicBool>> {
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(sig, Arc::clone(&stop))

@@ -59,6 +59,19 @@ pub fn run_demo(
     params: &ParamSet,
     rig: &RunUp,
     recorder: Option<&mut SessionRecorder>,
+    on_output: impl FnMut(&Emitted),
+) -> Result<DemoRun> {
+    run_demo_until(params, rig, recorder, || false, on_output)
+}
+
+/// [`run_demo`] that stops offering the rig's inputs once `stop()` says so
+/// (a signal): the run then ends at the last input offered, and the caller
+/// can finish its bag.
+pub fn run_demo_until(
+    params: &ParamSet,
+    rig: &RunUp,
+    recorder: Option<&mut SessionRecorder>,
+    stop: impl Fn() -> bool,
     mut on_output: impl FnMut(&Emitted),
 ) -> Result<DemoRun> {
     let mut session = Session::new(params)?;
@@ -67,7 +80,7 @@ pub fn run_demo(
         blocks: 0,
         seconds: rig.duration_s,
     };
-    let inputs = rig_inputs(rig).into_iter().map(Ok);
+    let inputs = rig_inputs(rig).into_iter().take_while(|_| !stop()).map(Ok);
     feed(&mut session, inputs, recorder, 0, |e| {
         match &e.output {
             Output::Vibration(_) => out.blocks += 1,
