@@ -391,3 +391,57 @@ fn an_interrupted_demo_leaves_a_finished_bag() {
         assert_eq!(counted, n, "{r}");
     }
 }
+
+/// A copy of `bags/runup` at `dst` whose metadata.yaml is passed through `edit`.
+fn runup_with_metadata(dst: &Path, edit: impl Fn(&str) -> String) {
+    std::fs::create_dir(dst).unwrap();
+    std::fs::copy("bags/runup/runup_0.mcap", dst.join("runup_0.mcap")).unwrap();
+    let meta = std::fs::read_to_string("bags/runup/metadata.yaml").unwrap();
+    std::fs::write(dst.join("metadata.yaml"), edit(&meta)).unwrap();
+}
+
+/// metadata.yaml values gearnoise cannot stand behind are refused, a failed
+/// reindex leaves no temporary file, and a recovery that salvages nothing is
+/// an error, not an empty bag.
+#[test]
+fn bag_directory_minors() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (name, from, to, needle) in [
+        ("v99", "version: 8", "version: 99", "accepted 1 to 9"),
+        (
+            "sqlite",
+            "storage_identifier: mcap",
+            "storage_identifier: sqlite3",
+            "accepted `mcap`",
+        ),
+    ] {
+        let bag = tmp.path().join(name);
+        runup_with_metadata(&bag, |m| m.replacen(from, to, 1));
+        let out = tmp.path().join(format!("{name}.out"));
+        refused_within(
+            &["replay", s(&bag), "-o", s(&out)],
+            30,
+            &["metadata.yaml", needle],
+        );
+    }
+    let bag = tmp.path().join("dir_meta");
+    std::fs::create_dir(&bag).unwrap();
+    std::fs::copy("bags/runup/runup_0.mcap", bag.join("runup_0.mcap")).unwrap();
+    std::fs::create_dir(bag.join("metadata.yaml")).unwrap();
+    refused_within(&["reindex", s(&bag)], 30, &["metadata.yaml"]);
+    assert!(
+        !bag.join("metadata.yaml.tmp").exists(),
+        "reindex left metadata.yaml.tmp"
+    );
+    // Only the magic and the header record survive: nothing to salvage.
+    let cut = tmp.path().join("cut.mcap");
+    let bytes = std::fs::read("bags/runup/runup_0.mcap").unwrap();
+    std::fs::write(&cut, &bytes[..60]).unwrap();
+    let rec = tmp.path().join("rec");
+    refused_within(
+        &["recover", s(&cut), "-o", s(&rec)],
+        30,
+        &["nothing salvageable"],
+    );
+    assert!(!rec.exists());
+}

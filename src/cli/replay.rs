@@ -108,6 +108,21 @@ fn print_damage(damage: &[Damage]) {
 
 pub fn recover_bag(args: &RecoverArgs) -> crate::Result<()> {
     let report = recover(&args.input, &args.out)?;
+    if report.messages == 0 {
+        // An empty bag would look like a salvage: remove it and say why.
+        let _ = std::fs::remove_dir_all(&report.output);
+        let why = report.damage.first().map_or(String::new(), |d| {
+            format!(
+                " (first problem: {})",
+                crate::files::snippet_of(&d.reason, 200)
+            )
+        });
+        return Err(crate::Error::recording(
+            &args.input,
+            None,
+            format!("nothing salvageable: no complete message{why}"),
+        ));
+    }
     println!(
         "recovered {} messages on {} topics into {}",
         report.messages,

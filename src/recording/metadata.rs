@@ -211,7 +211,25 @@ impl BagMetadata {
         let doc: MetadataFile = serde_norway::from_str(text).map_err(|e| {
             Error::recording(path, None, format!("not a rosbag2 metadata file: {e}"))
         })?;
-        Ok(doc.rosbag2_bagfile_information)
+        let info = doc.rosbag2_bagfile_information;
+        if !(1..=9).contains(&info.version) {
+            return Err(Error::recording(
+                path,
+                None,
+                format!("version {}: accepted 1 to 9 (rosbag2)", info.version),
+            ));
+        }
+        if info.storage_identifier != "mcap" {
+            return Err(Error::recording(
+                path,
+                None,
+                format!(
+                    "storage_identifier `{}`: accepted `mcap` (gearnoise reads MCAP bags only)",
+                    crate::files::snippet(&info.storage_identifier)
+                ),
+            ));
+        }
+        Ok(info)
     }
 
     /// Reads and parses `<dir>/metadata.yaml`.
@@ -227,7 +245,11 @@ impl BagMetadata {
         let tmp = path.with_extension("yaml.tmp");
         std::fs::write(&tmp, self.to_yaml())
             .and_then(|_| std::fs::rename(&tmp, path))
-            .map_err(|e| Error::recording(path, None, format!("cannot write: {e}")))
+            .map_err(|e| {
+                // A failed rename (e.g. metadata.yaml is a directory) leaves no temporary behind.
+                let _ = std::fs::remove_file(&tmp);
+                Error::recording(path, None, format!("cannot write: {e}"))
+            })
     }
 }
 
