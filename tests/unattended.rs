@@ -287,3 +287,161 @@ fn deeply_nested_yaml_is_refused_before_parsing() {
         &["metadata.yaml", "nested deeper than 64"],
     );
 }
+
+/// `recover` does not pass on a metadata record the data CRC no longer
+/// vouches for: one flipped byte in the recorded `inertia.pinion.mass_kg`
+/// (0.32 → 0.38) is dropped with the record, and said so; a replay of the
+/// recovered bag does not run on the damaged value.
+#[test]
+fn recover_drops_metadata_records_a_failed_crc_leaves_unverified() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bag = tmp.path().join("flipped");
+    std::fs::create_dir(&bag).unwrap();
+    let mut bytes = std::fs::read("bags/runup/runup_0.mcap").unwrap();
+    let at = 1745;
+    let text = String::from_utf8_lossy(&bytes[at - 40..at + 10]).into_owned();
+    assert!(text.contains("inertia.pinion.mass_kg"), "{text}");
+    assert_eq!(bytes[at], b'2');
+    bytes[at] = b'8';
+    std::fs::write(bag.join("runup_0.mcap"), bytes).unwrap();
+    std::fs::copy("bags/runup/metadata.yaml", bag.join("metadata.yaml")).unwrap();
+    let rec = tmp.path().join("rec");
+    let o = run_within(&["recover", s(&bag), "-o", s(&rec)], 30).unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}");
+    assert!(
+        out.contains("`gearnoise/parameters`") && out.contains("dropped"),
+        "{out}"
+    );
+    assert!(BagReader::open(&rec)
+        .unwrap()
+        .metadata_record(gearnoise::session::recorded_params::PARAMETERS_RECORD)
+        .is_none());
+    let replayed = tmp.path().join("replayed");
+    let o = run_within(&["replay", s(&rec), "-o", s(&replayed)], 30).unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}");
+    assert!(out.contains("the bag holds none"), "{out}");
+}
+
+/// SIGINT and SIGTERM end a long `demo` (no DDS) with a finished bag: footer,
+/// summary and metadata.yaml, read whole by the independent Python readers.
+#[test]
+fn an_interrupted_demo_leaves_a_finished_bag() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().unwrap();
+    for signal in ["INT", "TERM"] {
+        let out = tmp.path().join(format!("demo_{signal}"));
+        let mut child = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
+            .args(["demo", "--seconds", "3600", "--out", s(&out)])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Until the recording has flushed its first chunks.
+        let file = out.join(format!("demo_{signal}_0.mcap"));
+        let deadline = Instant::now() + Duration::from_secs(60);
+        while std::fs::metadata(&file).map_or(0, |m| m.len()) < 100_000 {
+            assert!(Instant::now() < deadline, "no recording after 60 s");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        let kill = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let deadline = Instant::now() + Duration::from_secs(60);
+        while child.try_wait().unwrap().is_none() {
+            assert!(
+                Instant::now() < deadline,
+                "demo did not stop on SIG{signal}"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let o = child.wait_with_output().unwrap();
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "SIG{signal}: {text} {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(text.contains("interrupted"), "{text}");
+        assert!(out.join("metadata.yaml").is_file());
+        // The strict reader checks the footer and summary; then the Python readers.
+        let strict = gearnoise::recording::BagReader::open(&out).unwrap();
+        let n = strict.message_count();
+        assert!(n > 0);
+        let m = common::python::run_script("read_mcap.py", &[&file]);
+        let counted: u64 = m["counts"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|v| v.as_u64().unwrap())
+            .sum();
+        assert_eq!(counted, n, "{m}");
+        let r = common::python::run_script("read_rosbags.py", &[&out]);
+        let counted: u64 = r["reader_counts"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|v| v.as_u64().unwrap())
+            .sum();
+        assert_eq!(counted, n, "{r}");
+    }
+}
+
+/// A copy of `bags/runup` at `dst` whose metadata.yaml is passed through `edit`.
+fn runup_with_metadata(dst: &Path, edit: impl Fn(&str) -> String) {
+    std::fs::create_dir(dst).unwrap();
+    std::fs::copy("bags/runup/runup_0.mcap", dst.join("runup_0.mcap")).unwrap();
+    let meta = std::fs::read_to_string("bags/runup/metadata.yaml").unwrap();
+    std::fs::write(dst.join("metadata.yaml"), edit(&meta)).unwrap();
+}
+
+/// metadata.yaml values gearnoise cannot stand behind are refused, a failed
+/// reindex leaves no temporary file, and a recovery that salvages nothing is
+/// an error, not an empty bag.
+#[test]
+fn bag_directory_minors() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (name, from, to, needle) in [
+        ("v99", "version: 8", "version: 99", "accepted 1 to 9"),
+        (
+            "sqlite",
+            "storage_identifier: mcap",
+            "storage_identifier: sqlite3",
+            "accepted `mcap`",
+        ),
+    ] {
+        let bag = tmp.path().join(name);
+        runup_with_metadata(&bag, |m| m.replacen(from, to, 1));
+        let out = tmp.path().join(format!("{name}.out"));
+        refused_within(
+            &["replay", s(&bag), "-o", s(&out)],
+            30,
+            &["metadata.yaml", needle],
+        );
+    }
+    let bag = tmp.path().join("dir_meta");
+    std::fs::create_dir(&bag).unwrap();
+    std::fs::copy("bags/runup/runup_0.mcap", bag.join("runup_0.mcap")).unwrap();
+    std::fs::create_dir(bag.join("metadata.yaml")).unwrap();
+    refused_within(&["reindex", s(&bag)], 30, &["metadata.yaml"]);
+    assert!(
+        !bag.join("metadata.yaml.tmp").exists(),
+        "reindex left metadata.yaml.tmp"
+    );
+    // Only the magic and the header record survive: nothing to salvage.
+    let cut = tmp.path().join("cut.mcap");
+    let bytes = std::fs::read("bags/runup/runup_0.mcap").unwrap();
+    std::fs::write(&cut, &bytes[..60]).unwrap();
+    let rec = tmp.path().join("rec");
+    refused_within(
+        &["recover", s(&cut), "-o", s(&rec)],
+        30,
+        &["nothing salvageable"],
+    );
+    assert!(!rec.exists());
+}
