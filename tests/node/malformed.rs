@@ -28,7 +28,7 @@ fn rss_kb(pid: u32) -> u64 {
 /// Allowed RSS growth over the 200 × 1 MB garbage phase, kB: less than half of what
 /// keeping them would take. The node's readers keep at most their history depth of samples
 /// (RustDDS keeps `depth` per topic cache, then drops the oldest) and undecodable samples
-/// are dropped once taken; the margin absorbs allocator slack (measured here: +8 MB).
+/// are dropped once taken; the margin absorbs allocator slack (measured here: +6 and +8 MB).
 const BIG_PHASE_MARGIN_KB: u64 = 96 * 1024;
 
 #[test]
