@@ -2,8 +2,10 @@
 //! (MODEL.md §8–§9), built on the dynamics and acoustics modules, and
 //! sweeps of them over parameter grids.
 
+pub mod applicability;
 pub mod harmonics;
 pub mod sweep;
 
+pub use applicability::inapplicable_parameters;
 pub use harmonics::{analyze, analyze_system, AnalysisReport, HarmonicRow};
 pub use sweep::{run_sweep, sweep_csv, sweep_json, Axis, Grid, SweepPoint};

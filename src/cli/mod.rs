@@ -120,6 +120,9 @@ impl ConfigArgs {
         for assignment in &self.set {
             params.apply_set(assignment)?;
         }
+        for warning in crate::analysis::inapplicable_parameters(&params) {
+            eprintln!("gearnoise: warning: {warning}");
+        }
         Ok((params, recorded))
     }
 }
