@@ -61,8 +61,15 @@ pub struct AnalysisReport {
     pub orders: Vec<HarmonicRow>,
     /// Mesh cycles in the excitation period (1 or the hunting period).
     pub period_cycles: u64,
-    /// Largest Floquet multiplier modulus of the period.
-    pub floquet_multiplier: f64,
+    /// Largest Floquet multiplier modulus of the period (from the monodromy
+    /// matrix, whichever method found the steady state); None for the
+    /// nonlinear contact-loss model, which has no monodromy matrix.
+    pub floquet_multiplier: Option<f64>,
+    /// With the transient method: the last observed per-period contraction of
+    /// the change of the period-start state (a convergence measure, not a
+    /// Floquet multiplier: it falls below it once round-off dominates).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transient_contraction: Option<f64>,
 }
 
 /// One table row for harmonic m of the period. SPL coverage errors are
@@ -152,6 +159,14 @@ pub fn analyze_system(
         method
     };
     let mut sol = periodic_steady_state(system, op, cycles, &settings, method)?;
+    let (floquet_multiplier, transient_contraction) = match method {
+        Method::Shooting => (Some(sol.floquet_max), None),
+        Method::Transient if system.contact_loss => (None, Some(sol.floquet_max)),
+        Method::Transient => {
+            let shot = periodic_steady_state(system, op, cycles, &settings, Method::Shooting)?;
+            (Some(shot.floquet_max), Some(sol.floquet_max))
+        }
+    };
     if let (true, LtiDamping::Modal { .. }) = (system.model.is_lti(), system.lti_damping) {
         apply_modal_frequency_response(system, &mut sol);
     }
@@ -172,7 +187,8 @@ pub fn analyze_system(
             Vec::new()
         },
         period_cycles: cycles,
-        floquet_multiplier: sol.floquet_max,
+        floquet_multiplier,
+        transient_contraction,
     })
 }
 

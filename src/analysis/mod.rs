@@ -4,8 +4,10 @@
 
 pub mod applicability;
 pub mod harmonics;
+pub mod relative;
 pub mod sweep;
 
 pub use applicability::inapplicable_parameters;
 pub use harmonics::{analyze, analyze_system, AnalysisReport, HarmonicRow};
+pub use relative::{level_differences, LevelDifference, NO_EXCITATION_FLOOR_MPS2};
 pub use sweep::{run_sweep, sweep_csv, sweep_json, Axis, Grid, SweepPoint};

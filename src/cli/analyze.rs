@@ -3,7 +3,9 @@
 use clap::{Args, ValueEnum};
 
 use super::ConfigArgs;
-use crate::analysis::{analyze, AnalysisReport, HarmonicRow};
+use crate::analysis::{
+    analyze, level_differences, AnalysisReport, HarmonicRow, NO_EXCITATION_FLOOR_MPS2,
+};
 use crate::config::ParamSet;
 use crate::dynamics::Method;
 
@@ -74,6 +76,8 @@ pub fn run(args: &AnalyzeArgs) -> crate::Result<()> {
             value["relative_to"] = serde_json::json!({
                 "reference": format!("{kind:?}").to_lowercase(),
                 "harmonics": r.harmonics,
+                "no_excitation_floor_mps2": NO_EXCITATION_FLOOR_MPS2,
+                "delta_db": level_differences(&report, r),
             });
         }
         println!("{}", serde_json::to_string_pretty(&value).expect("json"));
@@ -99,14 +103,17 @@ fn spl_cells(h: &HarmonicRow) -> String {
     }
 }
 
-fn db(a: f64, b: f64) -> f64 {
-    20.0 * (a / b).log10()
-}
-
 fn table(r: &AnalysisReport, reference: Option<&AnalysisReport>) -> String {
+    let floquet = r.floquet_multiplier.map_or_else(
+        || "none (contact loss: nonlinear)".to_string(),
+        |f| format!("{f:.4}"),
+    );
+    let contraction = r.transient_contraction.map_or_else(String::new, |c| {
+        format!("  transient per-period contraction {c:.4}")
+    });
     let mut s = format!(
-        "model {}  mesh frequency {:.1} Hz  period {} mesh cycle(s)  max |Floquet multiplier| {:.4}\n",
-        r.model, r.mesh_frequency_hz, r.period_cycles, r.floquet_multiplier
+        "model {}  mesh frequency {:.1} Hz  period {} mesh cycle(s)  max |Floquet multiplier| {floquet}{contraction}\n",
+        r.model, r.mesh_frequency_hz, r.period_cycles
     );
     let [lx, ly, range] = SPL_HEADER;
     s.push_str(&format!(
@@ -150,16 +157,26 @@ fn table(r: &AnalysisReport, reference: Option<&AnalysisReport>) -> String {
     );
     if let Some(reference) = reference {
         s.push_str("\nΔL against the reference [dB]:   ΔL_px    ΔL_py  (a_gx, a_gy)\n");
-        for (h, q) in r.harmonics.iter().zip(&reference.harmonics) {
-            let level = |row: &HarmonicRow| row.spl_db.map_or((f64::NAN, f64::NAN), |l| (l.x, l.y));
-            let ((x, y), (xr, yr)) = (level(h), level(q));
+        let cell = |d: Option<f64>, width: usize| match d {
+            Some(v) => format!("{v:>width$.2}"),
+            None => format!("{:>width$}", "no excitation"),
+        };
+        let mut none = false;
+        for d in level_differences(r, reference) {
+            none |= [d.l_px_db, d.l_py_db, d.a_gx_db, d.a_gy_db].contains(&None);
             s.push_str(&format!(
-                "{:>3} {:>30.2} {:>8.2}  ({:.2}, {:.2})\n",
-                h.n.unwrap_or(0),
-                x - xr,
-                y - yr,
-                db(h.accel_mps2.gx, q.accel_mps2.gx),
-                db(h.accel_mps2.gy, q.accel_mps2.gy),
+                "{:>3} {} {}  ({}, {})\n",
+                d.n.unwrap_or(0),
+                cell(d.l_px_db, 30),
+                cell(d.l_py_db, 13),
+                cell(d.a_gx_db, 0),
+                cell(d.a_gy_db, 0),
+            ));
+        }
+        if none {
+            s.push_str(&format!(
+                "(no excitation: the reference's acceleration is below {NO_EXCITATION_FLOOR_MPS2:e} m/s², \
+                 so a level ratio would only measure round-off)\n"
             ));
         }
     }
