@@ -182,6 +182,9 @@ fn analyze_table_header_names_every_column_aligned() {
             let lx: f64 = cells[11].0.parse().unwrap();
             assert!(lo <= hi && hi >= lx, "{row}");
         }
-        assert!(text.contains("L_x±y: the total level's range"), "{text}");
+        assert!(
+            text.contains("L_x±y: the thesis's range of the total level"),
+            "{text}"
+        );
     }
 }

@@ -34,12 +34,13 @@ pub struct SplLevels {
     /// L_py: level of the off-line-of-action path.
     #[serde(serialize_with = "level_out", deserialize_with = "level_in")]
     pub y: f64,
-    /// Lowest total level over the unknown relative phase,
-    /// 10 log10(|p_x,rms² − p_y,rms²| / p_ref²).
+    /// Low end of the thesis's range of the total level (MODEL.md §9),
+    /// 10 log10(|p_x,rms² − p_y,rms²| / p_ref²): the difference of the two
+    /// paths' mean squares, not the coherent 20 log10(|p_x − p_y| / p_ref).
     #[serde(serialize_with = "level_out", deserialize_with = "level_in")]
     pub min: f64,
-    /// Highest total level over the unknown relative phase,
-    /// 10 log10((p_x,rms² + p_y,rms²) / p_ref²).
+    /// High end of that range, 10 log10((p_x,rms² + p_y,rms²) / p_ref²): the
+    /// sum of the mean squares (the incoherent sum), not 20 log10(|p_x + p_y| / p_ref).
     #[serde(serialize_with = "level_out", deserialize_with = "level_in")]
     pub max: f64,
 }
@@ -84,8 +85,8 @@ impl SplLevels {
     }
 
     /// Combine two path levels L_px, L_py (dB re 20 µPa; `NEG_INFINITY` for
-    /// silence) into the range over the unknown phase, e.g. 85 and 80 dB give
-    /// 83.35–86.19 dB.
+    /// silence) into the thesis's energy range (difference to sum of the mean
+    /// squares), e.g. 85 and 80 dB give 83.35–86.19 dB.
     pub fn from_levels(l_x_db: f64, l_y_db: f64) -> Self {
         let energy = |l: f64| 10f64.powf(l / 10.0);
         let mut s = Self::from_energies(energy(l_x_db), energy(l_y_db));

@@ -87,8 +87,8 @@ pub fn run(args: &AnalyzeArgs) -> crate::Result<()> {
     Ok(())
 }
 
-/// The SPL columns' names (MODEL.md §9): L_px, L_py and the range of the total level over
-/// the unknown phase between the two paths, 10 log10((p_x² ∓ p_y²)/p_ref²).
+/// The SPL columns' names (MODEL.md §9): L_px, L_py and the thesis's range of the total
+/// level, 10 log10(|p_x² ∓ p_y²|/p_ref²) (mean squares: an energy range, not the coherent one).
 const SPL_HEADER: [&str; 3] = ["L_px [dB]", "L_py [dB]", "L_x±y [dB]"];
 
 fn spl_cells(h: &HarmonicRow) -> String {
@@ -120,9 +120,9 @@ fn table(r: &AnalysisReport, reference: Option<&AnalysisReport>) -> String {
         "{:>3} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {lx:>10} {ly:>10} {range:>15}\n",
         "n",
         "f [Hz]",
-        "dh [um]",
-        "ste [um]",
-        "dte [um]",
+        "dh [µm]",
+        "ste [µm]",
+        "dte [µm]",
         "a_px",
         "a_py",
         "a_gx",
@@ -151,9 +151,10 @@ fn table(r: &AnalysisReport, reference: Option<&AnalysisReport>) -> String {
     }
     s.push_str(
         "(accelerations in m/s², single-sided peak amplitudes; L_px, L_py: sound pressure \
-         levels at the casing, dB re 20 µPa; L_x±y: the total level's range over the unknown \
-         phase between the two paths, 10 log10((p_x² − p_y²)/p_ref²) to \
-         10 log10((p_x² + p_y²)/p_ref²))\n",
+         levels at the casing, dB re 20 µPa; L_x±y: the thesis's range of the total level, \
+         10 log10(|p_x² − p_y²|/p_ref²) to 10 log10((p_x² + p_y²)/p_ref²) with rms pressures: \
+         the difference to the sum of the two paths' mean squares (docs/model.md §9), not the \
+         coherent 20 log10(|p_x ∓ p_y|/p_ref))\n",
     );
     if let Some(reference) = reference {
         s.push_str("\nΔL against the reference [dB]:   ΔL_px    ΔL_py  (a_gx, a_gy)\n");

@@ -166,6 +166,13 @@ fn summary(rig: &RunUp, run: &DemoRun) -> String {
     );
     for (step, torque) in rig.torque_steps_nm.iter().enumerate() {
         let Some((_, last)) = run.reports.iter().rev().find(|(k, _)| *k == step) else {
+            let span = rig.duration_s / rig.torque_steps_nm.len() as f64;
+            s.push_str(&format!(
+                "\nload step {}: {torque} N·m: no harmonic report: the step's {span:.2} s are \
+                 shorter than one order-tracking window (node.order_revolutions revolutions, \
+                 plus its start-up)\n",
+                step + 1
+            ));
             continue;
         };
         s.push_str(&format!(
@@ -197,8 +204,9 @@ fn summary(rig: &RunUp, run: &DemoRun) -> String {
     }
     s.push_str(
         "\nlevels in dB re 20 µPa at the casing (MODEL.md §9); range: \
-         10·log10((p_x² ∓ p_y²)/p_ref²), the combined level for an unknown phase between \
-         the x and y paths\n",
+         10·log10(|p_x² ∓ p_y²|/p_ref²) with rms pressures, the thesis's range of the total \
+         level: the difference to the sum of the x and y paths' mean squares (docs/model.md §9), \
+         not the coherent 20·log10(|p_x ∓ p_y|/p_ref)\n",
     );
     s
 }

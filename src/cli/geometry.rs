@@ -30,11 +30,15 @@ pub fn run(args: &GeometryArgs) -> crate::Result<()> {
 
 fn table(r: &GeometryReport) -> String {
     let mut s = String::new();
-    let mut row = |label: &str, value: String| s.push_str(&format!("{label:<42} {value}\n"));
+    // Wide enough for the longest label (the roll-angle rows).
+    let mut row = |label: &str, value: String| s.push_str(&format!("{label:<47} {value}\n"));
     let pg = |p: &crate::reports::geometry::PerGear, d: usize| {
         format!("{:.d$} / {:.d$}", p.pinion, p.gear)
     };
-    row("teeth (pinion / gear)", pg(&r.teeth, 0));
+    row(
+        "teeth (pinion / gear)",
+        format!("{} / {}", r.teeth.pinion, r.teeth.gear),
+    );
     row("module [mm]", format!("{:.4}", r.module_mm));
     row("pitch diameter [mm]", pg(&r.pitch_diameter_mm, 3));
     row("base diameter [mm]", pg(&r.base_diameter_mm, 3));
@@ -119,10 +123,10 @@ fn table(r: &GeometryReport) -> String {
     );
     let e = &r.static_transmission_error;
     row(
-        &format!("static TE at {} N·m: mean [um]", e.torque_nm),
+        &format!("static TE at {} N·m: mean [µm]", e.torque_nm),
         format!("{:.4}", e.mean_um),
     );
-    row("  harmonics 1-5 [um]", join(&e.harmonics_um, 5));
+    row("  harmonics 1-5 [µm]", join(&e.harmonics_um, 5));
     s
 }
 

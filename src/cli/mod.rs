@@ -68,7 +68,8 @@ enum Command {
     Recover(replay::RecoverArgs),
     /// Regenerate a bag directory's metadata.yaml from its .mcap files.
     Reindex(replay::ReindexArgs),
-    /// Print the parameter reference (Markdown) or the full default parameter file (YAML).
+    /// Print the parameter reference (Markdown), the full default parameter file (YAML, --yaml)
+    /// or the parameters a recorded bag was made with (--bag BAG).
     Params(params::ParamsArgs),
     /// The model against the thesis's published numbers; exit status 1 when a row leaves its tolerance.
     Validate(validate::ValidateArgs),

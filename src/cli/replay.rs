@@ -97,6 +97,15 @@ pub struct RecoverArgs {
     out: PathBuf,
 }
 
+/// "1 topic", "3 topics".
+fn counted(n: u64, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 fn print_damage(damage: &[Damage]) {
     for d in damage {
         match d.offset {
@@ -109,9 +118,9 @@ fn print_damage(damage: &[Damage]) {
 pub fn recover_bag(args: &RecoverArgs) -> crate::Result<()> {
     let report = recover(&args.input, &args.out)?;
     println!(
-        "recovered {} messages on {} topics into {}",
-        report.messages,
-        report.topics,
+        "recovered {} on {} into {}",
+        counted(report.messages as u64, "message"),
+        counted(report.topics as u64, "topic"),
         report.output.display()
     );
     print_damage(&report.damage);
@@ -127,11 +136,21 @@ pub struct ReindexArgs {
 pub fn reindex_bag(args: &ReindexArgs) -> crate::Result<()> {
     let (meta, damage) = reindex(&args.dir)?;
     println!(
-        "wrote {} ({} messages, {} topics)",
+        "wrote {} ({}, {})",
         args.dir.join(crate::recording::METADATA_FILE).display(),
-        meta.message_count,
-        meta.topics_with_message_count.len()
+        counted(meta.message_count as u64, "message"),
+        counted(meta.topics_with_message_count.len() as u64, "topic")
     );
     print_damage(&damage);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn counts_are_singular_for_one() {
+        assert_eq!(super::counted(1, "topic"), "1 topic");
+        assert_eq!(super::counted(0, "topic"), "0 topics");
+        assert_eq!(super::counted(3, "message"), "3 messages");
+    }
 }

@@ -15,6 +15,13 @@ pub struct PerGear {
     pub gear: f64,
 }
 
+/// Tooth counts of the pair (integers).
+#[derive(Debug, Clone, Serialize, PartialEq, Eq)]
+pub struct TeethPerGear {
+    pub pinion: u32,
+    pub gear: u32,
+}
+
 /// Roll angles (deg) at the characteristic points of one gear's active profile.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct RollAngles {
@@ -59,7 +66,7 @@ pub struct SteSummary {
 /// The whole `geometry` report. Lengths in mm, angles in degrees.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct GeometryReport {
-    pub teeth: PerGear,
+    pub teeth: TeethPerGear,
     pub module_mm: f64,
     pub pitch_diameter_mm: PerGear,
     pub base_diameter_mm: PerGear,
@@ -158,9 +165,9 @@ pub fn geometry_report(p: &ParamSet) -> Result<GeometryReport> {
     let c = cycles as usize;
 
     Ok(GeometryReport {
-        teeth: PerGear {
-            pinion: f64::from(g.spec.pinion.teeth),
-            gear: f64::from(g.spec.gear.teeth),
+        teeth: TeethPerGear {
+            pinion: g.spec.pinion.teeth,
+            gear: g.spec.gear.teeth,
         },
         module_mm: g.spec.module * mm,
         pitch_diameter_mm: per(2.0 * g.pitch_radius_p, 2.0 * g.pitch_radius_g),
