@@ -138,7 +138,7 @@ pub fn reindex_bag(args: &ReindexArgs) -> crate::Result<()> {
     println!(
         "wrote {} ({}, {})",
         args.dir.join(crate::recording::METADATA_FILE).display(),
-        counted(meta.message_count as u64, "message"),
+        counted(meta.message_count, "message"),
         counted(meta.topics_with_message_count.len() as u64, "topic")
     );
     print_damage(&damage);
