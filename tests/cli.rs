@@ -351,13 +351,14 @@ fn geometry_table_succeeds() {
     assert!(out.status.success(), "{out:?}");
     assert!(out.stderr.is_empty());
     let text = String::from_utf8(out.stdout).unwrap();
+    let sap = format!("{:<47} 85.00", "SAP diameter (pinion) [mm]");
     for line in [
         "base diameter [mm]",
         "83.539 / 83.539",
         "contact ratio",
         "1.5710",
         "7.363 (50 %)",
-        "SAP diameter (pinion) [mm]                 85.00",
+        sap.as_str(),
         "2275.0 (period 0.4396 ms)",
     ] {
         assert!(text.contains(line), "missing {line:?} in\n{text}");

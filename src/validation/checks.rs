@@ -292,8 +292,9 @@ and moves the torsional modes.",
             source: "Section 4.6 text",
             conditions: "LTI, undamped; all four bearing stiffnesses × 20 (k_pSx = 460 MN/m)",
             why: "The thesis says only k_pSx = 460 MN/m; scaling the other three by 20 as well is an assumption (with k_pSx \
-alone f_5 would be 4049 Hz, not 4508). The Y modes sqrt(k/m) sit 0.8 % low, which a thesis mass of about 0.315 kg would \
-explain; tolerance 1 %.",
+alone f_5 would be 4049 Hz, not 4508). The Y modes are sqrt(k/m) alone and sit 0.75 % low: the thesis's stiff-case bearing \
+stiffnesses were about 1.5 % above 20 × the baseline (not stated; the baseline Y modes match to 0.01 %, so the mass is not \
+the cause); tolerance 1 %.",
             compute: modes_stiff,
         },
         CheckSpec {
