@@ -137,32 +137,44 @@ fn relative_to_prints_level_differences() {
             of_reference,
             levels(&analyze_json(&reference_sets)["harmonics"])
         );
-        // Each printed ΔL is the difference of the two analyses' levels.
-        let rows: Vec<Vec<f64>> = table
+        // Each printed ΔL is the difference of the two analyses' levels, and a
+        // "no excitation" cell is exactly a null ΔL in the JSON.
+        let rows: Vec<Vec<Option<f64>>> = table
             .lines()
             .skip(1)
-            .take_while(|l| !l.trim().is_empty() && !l.contains("shaft orders"))
+            .take_while(|l| !l.trim().is_empty() && !l.starts_with('('))
             .map(|l| {
-                l.replace(['(', ')', ','], " ")
+                l.replace("no excitation", "-")
+                    .replace(['(', ')', ','], " ")
                     .split_whitespace()
-                    .map(|x| x.parse().unwrap())
+                    .map(|x| (x != "-").then(|| x.parse().unwrap()))
                     .collect()
             })
             .collect();
+        let deltas = v["relative_to"]["delta_db"].as_array().unwrap();
         assert_eq!(rows.len(), own.len(), "{table}");
+        assert_eq!(deltas.len(), own.len());
         let mut nonzero = false;
-        for (row, ((x, y), (xr, yr))) in rows.iter().zip(own.iter().zip(&of_reference)) {
-            assert!(
-                (row[1] - (x - xr)).abs() <= 0.005 + 1e-9,
-                "{row:?}: ΔL_px {}",
-                x - xr
-            );
-            assert!(
-                (row[2] - (y - yr)).abs() <= 0.005 + 1e-9,
-                "{row:?}: ΔL_py {}",
-                y - yr
-            );
-            nonzero |= (x - xr).abs() > 0.01;
+        for ((row, d), ((x, y), (xr, yr))) in
+            rows.iter().zip(deltas).zip(own.iter().zip(&of_reference))
+        {
+            for (cell, key, diff) in [(row[1], "l_px_db", x - xr), (row[2], "l_py_db", y - yr)] {
+                assert_eq!(cell.is_none(), d[key].is_null(), "{row:?} vs {d}");
+                if let Some(printed) = cell {
+                    assert!(
+                        (printed - diff).abs() <= 0.005 + 1e-9,
+                        "{row:?}: {key} {diff}"
+                    );
+                    assert!((d[key].as_f64().unwrap() - diff).abs() <= 1e-9, "{d}");
+                    nonzero |= diff.abs() > 0.01;
+                }
+            }
+            // No difference of a real response to round-off: |ΔL| stays physical.
+            for key in ["l_px_db", "l_py_db", "a_gx_db", "a_gy_db"] {
+                if let Some(dl) = d[key].as_f64() {
+                    assert!(dl.abs() < 100.0, "{key} {dl} against {reference}: {d}");
+                }
+            }
         }
         assert!(
             nonzero,

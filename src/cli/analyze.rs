@@ -5,6 +5,7 @@ use clap::{Args, ValueEnum};
 use super::ConfigArgs;
 use crate::analysis::{
     analyze, level_differences, AnalysisReport, HarmonicRow, NO_EXCITATION_FLOOR_MPS2,
+    NO_EXCITATION_RELATIVE_FLOOR_DB,
 };
 use crate::config::ParamSet;
 use crate::dynamics::Method;
@@ -77,6 +78,7 @@ pub fn run(args: &AnalyzeArgs) -> crate::Result<()> {
                 "reference": format!("{kind:?}").to_lowercase(),
                 "harmonics": r.harmonics,
                 "no_excitation_floor_mps2": NO_EXCITATION_FLOOR_MPS2,
+                "no_excitation_relative_floor_db": NO_EXCITATION_RELATIVE_FLOOR_DB,
                 "delta_db": level_differences(&report, r),
             });
         }
@@ -176,8 +178,10 @@ fn table(r: &AnalysisReport, reference: Option<&AnalysisReport>) -> String {
         }
         if none {
             s.push_str(&format!(
-                "(no excitation: the reference's acceleration is below {NO_EXCITATION_FLOOR_MPS2:e} m/s², \
-                 so a level ratio would only measure round-off)\n"
+                "(no excitation: the reference's acceleration is below {NO_EXCITATION_FLOOR_MPS2:e} m/s² \
+                 or {} dB under the channel's strongest harmonic, so a level ratio would only \
+                 measure numerical residue)\n",
+                -NO_EXCITATION_RELATIVE_FLOOR_DB
             ));
         }
     }
