@@ -249,7 +249,7 @@ fn what_if_overrides_change_the_outputs_not_the_inputs() {
     // The summary names what the what-if ran on, in the order applied.
     assert!(
         text.contains(
-            "parameters: as recorded in the bag, then --config bags/runup.yaml, \
+            "parameters: as recorded in the bag, from its MCAP metadata record, then --config bags/runup.yaml, \
              then --set bearings.pinion.kx_mn_per_m=2000"
         ),
         "{text}"

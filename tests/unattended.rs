@@ -445,3 +445,87 @@ fn bag_directory_minors() {
     );
     assert!(!rec.exists());
 }
+
+/// The recorded parameters are also kept in metadata.yaml's custom_data: a
+/// bag that lost its MCAP metadata record (simulated here: rosbags-convert
+/// 0.11 drops custom_data as well, see the report) replays on its own
+/// parameters from custom_data and says so; with both, the MCAP record wins.
+#[test]
+fn recorded_parameters_survive_in_custom_data() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("a");
+    std::fs::create_dir(&a).unwrap();
+    let bag = a.join("run");
+    with_edited_parameters(Path::new("bags/runup"), &bag, |r| {
+        r.insert("inertia.pinion.mass_kg".into(), "0.5".into());
+    });
+    let meta = std::fs::read_to_string(bag.join("metadata.yaml")).unwrap();
+    assert!(
+        meta.contains("gearnoise/parameters/inertia.pinion.mass_kg: '0.5'")
+            || meta.contains("gearnoise/parameters/inertia.pinion.mass_kg: \"0.5\"")
+            || meta.contains("gearnoise/parameters/inertia.pinion.mass_kg: 0.5"),
+        "{meta}"
+    );
+    // The same messages without the MCAP record, under the old metadata.yaml.
+    let b = tmp.path().join("b");
+    std::fs::create_dir(&b).unwrap();
+    let stripped = b.join("run");
+    edited_bag(
+        &bag,
+        &stripped,
+        |t| t.to_owned(),
+        |m| Some((m.log_time, m.data.clone())),
+    );
+    std::fs::write(stripped.join("metadata.yaml"), &meta).unwrap();
+    let reader = BagReader::open(&stripped).unwrap();
+    assert!(reader
+        .metadata_record(gearnoise::session::recorded_params::PARAMETERS_RECORD)
+        .is_none());
+    let mut outputs = Vec::new();
+    for (input, source) in [(&bag, "MCAP metadata record"), (&stripped, "custom_data")] {
+        let out = tmp.path().join(format!("out_{}", outputs.len()));
+        let o = run_within(&["replay", s(input), "-o", s(&out)], 60).unwrap();
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(o.status.success(), "{text}");
+        assert!(
+            text.contains(&format!("parameters: as recorded in the bag, from"))
+                && text.contains(source),
+            "{text}"
+        );
+        let r = BagReader::open(&out).unwrap();
+        let vib: Vec<Vec<u8>> = r
+            .messages()
+            .map(|m| m.unwrap())
+            .filter(|m| m.topic.topic == "/gearnoise/vibration")
+            .map(|m| m.data)
+            .collect();
+        outputs.push(vib);
+    }
+    assert!(!outputs[0].is_empty());
+    assert_eq!(
+        outputs[0], outputs[1],
+        "custom_data replay differs from the MCAP-record replay"
+    );
+    // And on 0.5 kg, not the preset: the preset's outputs differ.
+    let out = tmp.path().join("preset");
+    let o = run_within(
+        &[
+            "replay",
+            s(&stripped),
+            "-o",
+            s(&out),
+            "--no-recorded-parameters",
+        ],
+        60,
+    )
+    .unwrap();
+    assert!(o.status.success());
+    let preset: Vec<Vec<u8>> = BagReader::open(&out)
+        .unwrap()
+        .messages()
+        .map(|m| m.unwrap())
+        .filter(|m| m.topic.topic == "/gearnoise/vibration")
+        .map(|m| m.data)
+        .collect();
+    assert_ne!(preset, outputs[1]);
+}

@@ -52,7 +52,11 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
         report.blocks,
         report.harmonics
     );
-    println!("parameters: {}", parameter_sources(&args.config, recorded));
+    let source = recorded
+        .then(|| crate::session::recorded_params::recorded_record(&reader))
+        .flatten()
+        .map(|(_, s)| s);
+    println!("parameters: {}", parameter_sources(&args.config, source));
     for (field, n) in &report.rejected {
         println!("rejected {field}: {n}");
     }
@@ -68,14 +72,17 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
 
 /// Where a replay's parameters came from, in the order applied: the recorded
 /// set (or the preset), then each --config file and each --set.
-fn parameter_sources(config: &RecordedConfigArgs, recorded: bool) -> String {
+fn parameter_sources(
+    config: &RecordedConfigArgs,
+    recorded: Option<crate::session::recorded_params::RecordSource>,
+) -> String {
     let mut parts = vec![match (recorded, config.no_recorded_parameters) {
-        (true, _) => "as recorded in the bag".to_string(),
-        (false, true) => format!(
+        (Some(source), _) => format!("as recorded in the bag, from {}", source.describe()),
+        (None, true) => format!(
             "--preset {} (the recorded ones ignored)",
             config.config.preset
         ),
-        (false, false) => format!("--preset {} (the bag holds none)", config.config.preset),
+        (None, false) => format!("--preset {} (the bag holds none)", config.config.preset),
     }];
     parts.extend(
         config

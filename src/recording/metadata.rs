@@ -253,6 +253,36 @@ impl BagMetadata {
     }
 }
 
+impl BagMetadata {
+    /// These metadata with every MCAP metadata record (name, key → value)
+    /// but rosbag2's also kept in `custom_data`, as `name/key` → value:
+    /// rosbag2 tools keep `custom_data` where they drop MCAP metadata records
+    /// (e.g. `rosbags-convert`).
+    pub fn with_custom_data(mut self, records: &[(String, BTreeMap<String, String>)]) -> Self {
+        for (name, record) in records {
+            if name == super::ROSBAG2_METADATA_RECORD {
+                continue;
+            }
+            for (k, v) in record {
+                self.custom_data.insert(format!("{name}/{k}"), v.clone());
+            }
+        }
+        self
+    }
+
+    /// The record `name` as kept in `custom_data` by [`Self::with_custom_data`]
+    /// (None when no key has the prefix `name/`).
+    pub fn custom_record(&self, name: &str) -> Option<BTreeMap<String, String>> {
+        let prefix = format!("{name}/");
+        let record: BTreeMap<String, String> = self
+            .custom_data
+            .iter()
+            .filter_map(|(k, v)| Some((k.strip_prefix(&prefix)?.to_string(), v.clone())))
+            .collect();
+        (!record.is_empty()).then_some(record)
+    }
+}
+
 /// Largest `metadata.yaml` read, bytes (rosbag2 writes a few kB per topic).
 pub const MAX_METADATA_BYTES: u64 = 1 << 20;
 

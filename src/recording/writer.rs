@@ -417,7 +417,7 @@ impl BagWriter {
                 message_count: t.count,
             })
             .collect();
-        BagMetadata::new(&files, topics)
+        BagMetadata::new(&files, topics).with_custom_data(&self.options.metadata_records)
     }
 
     /// [`WriterOptions::flush_interval`] in ns.

@@ -39,12 +39,41 @@ pub fn parameters_record(
     (PARAMETERS_RECORD.to_string(), record)
 }
 
+/// Where a bag's recorded parameters were found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RecordSource {
+    /// The MCAP metadata record (preferred).
+    Mcap,
+    /// `custom_data` of `metadata.yaml` (the MCAP record is missing, e.g.
+    /// after `rosbags-convert`).
+    CustomData,
+}
+
+impl RecordSource {
+    /// How the CLI names it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            RecordSource::Mcap => "its MCAP metadata record",
+            RecordSource::CustomData => {
+                "custom_data of its metadata.yaml (no MCAP metadata record: a converted bag?)"
+            }
+        }
+    }
+}
+
+/// The recorded parameter record of `reader`'s bag: the MCAP metadata record
+/// if there is one, else the copy in `metadata.yaml`'s `custom_data`.
+pub fn recorded_record(reader: &BagReader) -> Option<(BTreeMap<String, String>, RecordSource)> {
+    if let Some(r) = reader.metadata_record(PARAMETERS_RECORD) {
+        return Some((r.clone(), RecordSource::Mcap));
+    }
+    let r = reader.metadata()?.custom_record(PARAMETERS_RECORD)?;
+    Some((r, RecordSource::CustomData))
+}
+
 /// The fully qualified name of the node that recorded `reader`'s bag live.
 pub fn recorded_node(reader: &BagReader) -> Option<String> {
-    reader
-        .metadata_record(PARAMETERS_RECORD)?
-        .get(NODE_KEY)
-        .cloned()
+    recorded_record(reader)?.0.get(NODE_KEY).cloned()
 }
 
 /// Apply the parameters recorded in `reader`'s bag (opened from `input`) over
@@ -52,7 +81,7 @@ pub fn recorded_node(reader: &BagReader) -> Option<String> {
 /// record existed). A record of another format version, an unknown parameter
 /// or a value out of range is an error naming the bag and the parameter.
 pub fn apply_recorded(params: &mut ParamSet, reader: &BagReader, input: &Path) -> Result<bool> {
-    let Some(record) = reader.metadata_record(PARAMETERS_RECORD) else {
+    let Some((record, _)) = recorded_record(reader) else {
         return Ok(false);
     };
     let fail = |reason: String| {
