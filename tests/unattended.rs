@@ -488,8 +488,7 @@ fn recorded_parameters_survive_in_custom_data() {
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success(), "{text}");
         assert!(
-            text.contains(&format!("parameters: as recorded in the bag, from"))
-                && text.contains(source),
+            text.contains("parameters: as recorded in the bag, from") && text.contains(source),
             "{text}"
         );
         let r = BagReader::open(&out).unwrap();
