@@ -113,7 +113,7 @@ pub fn apply_recorded(params: &mut ParamSet, reader: &BagReader, input: &Path) -
     Ok(true)
 }
 
-/// Refuse a run on files the bag names: every file-path parameter recorded
+/// Refuse a run on files the bag names: every input-file parameter recorded
 /// in `reader`'s bag (opened from `input`) with a non-empty value that
 /// `params` still holds is an error (a bag from elsewhere may name
 /// `/dev/zero` or `/etc/passwd`), unless the user overrode it (`--set`,
@@ -131,8 +131,10 @@ pub fn check_recorded_files(
         return Ok(());
     };
     for (name, value) in record {
-        let is_path = crate::config::registry::find(name)
-            .is_some_and(|s| matches!(s.kind, crate::config::Kind::Path));
+        // Input files (`*_file`), not where a run wrote (`record.dir`).
+        let is_path = name.ends_with("_file")
+            && crate::config::registry::find(name)
+                .is_some_and(|s| matches!(s.kind, crate::config::Kind::Path));
         if !is_path || params.get(name).to_yaml_flow() != *value {
             continue;
         }
