@@ -74,6 +74,10 @@ pub fn highest_frequency_bound(system: &GearSystem) -> (f64, &'static str) {
 /// ω̂ h ≤ [`MAX_OMEGA_STEP`]; an error naming the parameters responsible when
 /// that needs more than [`MAX_STEPS_PER_CYCLE`].
 pub fn steps_per_cycle(system: &GearSystem, cycle_seconds: f64, requested: usize) -> Result<usize> {
+    if !(cycle_seconds.is_finite() && cycle_seconds > 0.0) {
+        // No mesh cycle (speed 0, NaN): the operating-point check names it.
+        return Ok(requested);
+    }
     let (omega, worst) = highest_frequency_bound(system);
     let needed = (omega * cycle_seconds / MAX_OMEGA_STEP).ceil();
     if needed <= requested as f64 {
