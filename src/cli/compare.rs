@@ -12,6 +12,7 @@ use crate::compare::{
     SAMPLE_RATE_RANGE_HZ, SENSITIVITY_RANGE, SPEED_BIN_RANGE_RPM, SPEED_VARIATION_RANGE,
     TACHO_PULSES_RANGE, TORQUE_BIN_RANGE_NM,
 };
+use crate::session::recorded_params::RecordSource;
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -122,12 +123,13 @@ fn resolve(args: &CompareArgs) -> crate::Result<(PathBuf, Option<String>)> {
 /// The replayed field when `--replay` names none.
 const DEFAULT_REPLAY_FIELD: &str = "accel_px";
 
-/// The options, and with `--replay` whether the bag's recorded parameters were used.
+/// The options, and with `--replay` which copy of the bag's recorded parameters
+/// was used (None: the preset).
 fn options(
     args: &CompareArgs,
     input: &Path,
     replay: Option<&str>,
-) -> crate::Result<(CompareOptions, bool)> {
+) -> crate::Result<(CompareOptions, Option<RecordSource>)> {
     let bag = replay.is_some().then_some(input);
     let (params, recorded) = args.config.load_for(bag)?;
     let shaft = || -> Result<String, CompareError> {

@@ -22,7 +22,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::config::ParamSet;
 use crate::recording::BagReader;
-use crate::session::recorded_params::{apply_recorded, check_recorded_files};
+use crate::session::recorded_params::{apply_recorded, check_recorded_files, RecordSource};
 use crate::session::replay::open_for_replay;
 
 /// Exit code for bad input (configuration, files, usage).
@@ -147,10 +147,10 @@ pub struct RecordedConfigArgs {
 
 impl RecordedConfigArgs {
     /// [`ConfigArgs::load_over_recording`] of `bag`, unless told to ignore it.
-    pub fn load_for(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, bool)> {
+    pub fn load_for(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, Option<RecordSource>)> {
         match bag.filter(|_| !self.no_recorded_parameters) {
             Some(bag) => self.load_for_open(&open_for_replay(bag)?, bag),
-            None => self.config.load_over(None),
+            None => Ok((self.config.load_over(None)?.0, None)),
         }
     }
 
@@ -159,13 +159,18 @@ impl RecordedConfigArgs {
         &self,
         reader: &BagReader,
         path: &Path,
-    ) -> crate::Result<(ParamSet, bool)> {
+    ) -> crate::Result<(ParamSet, Option<RecordSource>)> {
         let bag = Some((reader, path)).filter(|_| !self.no_recorded_parameters);
-        let loaded = self.config.load_over(bag)?;
+        let (params, recorded) = self.config.load_over(bag)?;
         if bag.is_some() {
-            check_recorded_files(&loaded.0, reader, path, self.allow_recorded_files)?;
+            check_recorded_files(&params, reader, path, self.allow_recorded_files)?;
         }
-        Ok(loaded)
+        // Which copy of the record was applied (the MCAP record or custom_data).
+        let source = recorded
+            .then(|| crate::session::recorded_params::recorded_record(reader))
+            .flatten()
+            .map(|(_, source)| source);
+        Ok((params, source))
     }
 }
 

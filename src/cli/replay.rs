@@ -68,14 +68,17 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
 
 /// Where a replay's parameters came from, in the order applied: the recorded
 /// set (or the preset), then each --config file and each --set.
-pub(super) fn parameter_sources(config: &RecordedConfigArgs, recorded: bool) -> String {
+pub(super) fn parameter_sources(
+    config: &RecordedConfigArgs,
+    recorded: Option<crate::session::recorded_params::RecordSource>,
+) -> String {
     let mut parts = vec![match (recorded, config.no_recorded_parameters) {
-        (true, _) => "as recorded in the bag".to_string(),
-        (false, true) => format!(
+        (Some(source), _) => format!("as recorded in the bag, from {}", source.describe()),
+        (None, true) => format!(
             "--preset {} (the recorded ones ignored)",
             config.config.preset
         ),
-        (false, false) => format!("--preset {} (the bag holds none)", config.config.preset),
+        (None, false) => format!("--preset {} (the bag holds none)", config.config.preset),
     }];
     parts.extend(
         config
