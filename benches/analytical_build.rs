@@ -1,5 +1,5 @@
 //! Build time of the analytical (potential-energy) stiffness table for the
-//! reference gear (MODEL.md §3, source 3). Target: < 50 ms in release.
+//! reference gear (docs/model.md §3, source 3). Target: < 50 ms in release.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use gearnoise::config::ParamSet;

@@ -11,7 +11,7 @@ use std::path::Path;
 /// 10⁵ rows per tooth is ~4 MB).
 pub const MAX_TEXT_BYTES: u64 = 16 << 20;
 
-/// Longest piece of user data an error message quotes, characters.
+/// Longest piece of user data an error message quotes, bytes.
 pub const SNIPPET_CHARS: usize = 16;
 
 /// The UTF-8 text of the file at `path`, at most `max_bytes` long; else the
@@ -45,23 +45,10 @@ fn too_large(max_bytes: u64) -> String {
     format!("larger than the {} MiB accepted", max_bytes >> 20)
 }
 
-/// `text` for an error message: escaped (no control characters or line
-/// breaks), cut to [`SNIPPET_CHARS`] characters with `…` when longer.
+/// `text` for an error message: [`crate::snippet::snippet`] cut at
+/// [`SNIPPET_CHARS`] bytes (control characters escaped, `…(N bytes)` when cut).
 pub fn snippet(text: &str) -> String {
-    snippet_of(text, SNIPPET_CHARS)
-}
-
-/// [`snippet`] cut to `max_chars` characters.
-pub fn snippet_of(text: &str, max_chars: usize) -> String {
-    let mut out: String = text
-        .chars()
-        .take(max_chars)
-        .flat_map(char::escape_debug)
-        .collect();
-    if text.chars().nth(max_chars).is_some() {
-        out.push('…');
-    }
-    out
+    crate::snippet::snippet(text, SNIPPET_CHARS)
 }
 
 /// Deepest nesting of YAML flow collections (`[`, `{`) accepted: checked
@@ -113,7 +100,7 @@ mod tests {
             .contains("directory"));
         assert_eq!(snippet("a\nb"), "a\\nb");
         let long = "x".repeat(100);
-        assert_eq!(snippet(&long).chars().count(), SNIPPET_CHARS + 1);
+        assert_eq!(snippet(&long), "x".repeat(SNIPPET_CHARS) + "…(100 bytes)");
     }
 
     #[test]

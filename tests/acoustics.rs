@@ -1,4 +1,4 @@
-//! Transfer functions and sound pressure levels (MODEL.md §9).
+//! Transfer functions and sound pressure levels (docs/model.md §9).
 
 use std::path::Path;
 

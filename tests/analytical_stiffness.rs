@@ -1,5 +1,5 @@
 //! Potential-energy pair stiffness `mesh.stiffness.model = analytical`
-//! (MODEL.md §3, source 3) against the sanity figures of MODEL.md.
+//! (docs/model.md §3, source 3) against the sanity figures of docs/model.md.
 
 use gearnoise::acoustics::spectrum::single_sided_spectrum;
 use gearnoise::config::ParamSet;
@@ -32,7 +32,7 @@ fn peak(t: &StiffnessTable) -> (f64, f64) {
 }
 
 /// Σ_i k_i over one mesh cycle, `samples` points, through the mesh model
-/// (slots ū = τ̄ + (n − i), MODEL.md §2) built from the parameters.
+/// (slots ū = τ̄ + (n − i), docs/model.md §2) built from the parameters.
 fn mesh_cycle(samples: usize) -> Vec<f64> {
     let mut p = ParamSet::nasa_glenn();
     p.apply_set("mesh.stiffness.model=analytical").unwrap();
@@ -57,7 +57,7 @@ fn reference_gear_is_in_the_iso_6336_band() {
         k_max / 1e6,
         k_mean / 1e6
     );
-    // MODEL.md §3: ISO 6336-1 method B gives c′·b ≈ 72–80 MN/m (one pair, the
+    // docs/model.md §3: ISO 6336-1 method B gives c′·b ≈ 72–80 MN/m (one pair, the
     // maximum single-pair stiffness) and c_γ·b ≈ 103–115 MN/m (mean mesh
     // stiffness) for this gear. The potential-energy method is an independent
     // estimate; with the Sainsot body term on the generated root thickness it
@@ -88,7 +88,7 @@ fn mesh_stiffness_harmonics_look_like_the_ldp_result() {
     // 0.061, 0.029 here when written). The load-independent PE table steps
     // where pairs enter and leave (tip contact keeps about 70 % of the peak
     // pair stiffness; the LDP result includes the NASA gears' tip relief,
-    // which the load-sharing solve of MODEL.md §4 adds on top of this table),
+    // which the load-sharing solve of docs/model.md §4 adds on top of this table),
     // so the first harmonic sits above 0.25: the band is 0.25 −20 %/+40 %.
     assert!((0.20..=0.35).contains(&h[0]), "first harmonic {}", h[0]);
     // Shape: a step-like wave with a double-contact share σ − 1 = 0.57 of the

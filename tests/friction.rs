@@ -1,4 +1,4 @@
-//! Sliding friction models I–IV (MODEL.md §5).
+//! Sliding friction models I–IV (docs/model.md §5).
 
 use gearnoise::config::ParamSet;
 use gearnoise::excitation::{static_contact_at, FrictionModel, MeshModel};
@@ -206,7 +206,7 @@ fn benedict_kelley_matches_the_formula() {
         (g.u_end - 1e-4, 541.0),
         (g.u_pitch + 2e-3, 200.0),
     ] {
-        // Written out from MODEL.md §5 II in its own units.
+        // Written out from docs/model.md §5 II in its own units.
         let b_mm = 6.35;
         let omega_g = w_omega; // unity ratio
         let vp = w_omega * u;

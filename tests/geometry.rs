@@ -1,4 +1,4 @@
-//! Gear pair geometry (MODEL.md §1) on the reference "NASA Glenn" pair and on
+//! Gear pair geometry (docs/model.md §1) on the reference "NASA Glenn" pair and on
 //! a non-unity-ratio pair.
 
 use gearnoise::config::ParamSet;
@@ -54,7 +54,7 @@ fn reference_pair_matches_model_md_section_1() {
     let fraction = g.approach_length() / (g.u_end - g.u_start);
     assert_close("approach fraction", fraction, 0.50, 5e-3);
     assert_close("SAP diameter [mm]", g.sap_diameter() * mm, 85.00, 5e-3);
-    // MODEL.md prints 87.60 / 90.36; the code gives 87.606 / 90.354.
+    // docs/model.md prints 87.60 / 90.36; the code gives 87.606 / 90.354.
     assert_close("LPSTC diameter [mm]", g.lpstc_diameter() * mm, 87.60, 0.01);
     assert_close("HPSTC diameter [mm]", g.hpstc_diameter() * mm, 90.36, 0.01);
     assert_close(

@@ -1,4 +1,4 @@
-//! Mesh kinematics (MODEL.md §2): pair slots, tooth numbering, mesh phase under
+//! Mesh kinematics (docs/model.md §2): pair slots, tooth numbering, mesh phase under
 //! varying speed.
 
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! Quasi-static load sharing and the loaded static transmission error (MODEL.md §4).
+//! Quasi-static load sharing and the loaded static transmission error (docs/model.md §4).
 
 use gearnoise::config::ParamSet;
 use gearnoise::excitation::load_sharing::effective_mesh_stiffness;

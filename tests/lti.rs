@@ -1,4 +1,4 @@
-//! The LTI models of MODEL.md §7: natural frequencies, mode shapes, frequency
+//! The LTI models of docs/model.md §7: natural frequencies, mode shapes, frequency
 //! responses and the `gearnoise modes` command.
 
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! The simplified stiffness variation (MODEL.md §3, source 1).
+//! The simplified stiffness variation (docs/model.md §3, source 1).
 
 use gearnoise::config::ParamSet;
 use gearnoise::excitation::stiffness::SimplifiedStiffness;

@@ -1,4 +1,4 @@
-//! Tabulated pair stiffness (MODEL.md §3, source 2): CSV reading and writing,
+//! Tabulated pair stiffness (docs/model.md §3, source 2): CSV reading and writing,
 //! interpolation in position and torque, rejection of bad files.
 
 use std::io::Write;

@@ -1,4 +1,4 @@
-//! Surface undulation (MODEL.md §4) through the public API: spectra of the net
+//! Surface undulation (docs/model.md §4) through the public API: spectra of the net
 //! excitation, periodicity, the seeded generator, explicit per-tooth values,
 //! analytic derivatives and measured traces.
 

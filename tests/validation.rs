@@ -1,6 +1,6 @@
 //! Physics against physics (issue: dynamics validation): analytic limits,
 //! linearity, agreement of the LTV with the LTI and of time integration with
-//! the frequency response, and the trends MODEL.md lists.
+//! the frequency response, and the trends docs/model.md lists.
 
 use gearnoise::analysis::{analyze, AnalysisReport};
 use gearnoise::config::ParamSet;

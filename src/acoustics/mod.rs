@@ -1,4 +1,4 @@
-//! Harmonic extraction, transfer functions and sound pressure levels (MODEL.md §8–§9).
+//! Harmonic extraction, transfer functions and sound pressure levels (docs/model.md §8–§9).
 
 pub mod spectrum;
 pub mod spl;

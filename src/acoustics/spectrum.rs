@@ -1,4 +1,4 @@
-//! Harmonic amplitudes of periodic sampled signals (MODEL.md §8).
+//! Harmonic amplitudes of periodic sampled signals (docs/model.md §8).
 
 use rustfft::{num_complex::Complex, FftPlanner};
 

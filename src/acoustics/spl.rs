@@ -1,9 +1,9 @@
 //! Sound pressure levels at the casing from the mesh-point accelerations
-//! through the transfer functions (MODEL.md §9).
+//! through the transfer functions (docs/model.md §9).
 //!
 //! p_x = Γ_x(f) a_px / g and p_y = Γ_y(f) a_py / g (Pa, single-sided peak),
 //! g = 9.80665 m/s², a in m/s² (single-sided peak amplitude of the harmonic,
-//! MODEL.md §8). L = 20 log10(p_rms / 20 µPa) with p_rms = |p|/√2. The phase
+//! docs/model.md §8). L = 20 log10(p_rms / 20 µPa) with p_rms = |p|/√2. The phase
 //! between the two paths is unknown, so the total level lies between
 //! L_min = 10 log10(|p_x,rms² − p_y,rms²| / p_ref²) and
 //! L_max = 10 log10((p_x,rms² + p_y,rms²) / p_ref²).
@@ -22,7 +22,7 @@ use crate::error::{Error, Result};
 /// Standard gravity, m/s² per g.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
-/// Sound pressure levels at one frequency, dB re 20 µPa (MODEL.md §9).
+/// Sound pressure levels at one frequency, dB re 20 µPa (docs/model.md §9).
 ///
 /// Each field is a level in dB, or `f64::NEG_INFINITY` for zero pressure
 /// (serialised as JSON `null`).
@@ -34,7 +34,7 @@ pub struct SplLevels {
     /// L_py: level of the off-line-of-action path.
     #[serde(serialize_with = "level_out", deserialize_with = "level_in")]
     pub y: f64,
-    /// Low end of the thesis's range of the total level (MODEL.md §9),
+    /// Low end of the thesis's range of the total level (docs/model.md §9),
     /// 10 log10(|p_x,rms² − p_y,rms²| / p_ref²): the difference of the two
     /// paths' mean squares, not the coherent 20 log10(|p_x − p_y| / p_ref).
     #[serde(serialize_with = "level_out", deserialize_with = "level_in")]
@@ -148,7 +148,7 @@ pub fn spl_at(
 /// SPL at the mesh harmonics: entry n−1 is harmonic n at n·f_m, from the
 /// harmonic amplitudes a_px[n−1], a_py[n−1] (m/s², single-sided peak). A
 /// shorter (e.g. empty) `a_py` means zero Y acceleration for the missing
-/// harmonics. `mesh_frequency_hz` is f_m = z_p·rpm/60 (MODEL.md §1).
+/// harmonics. `mesh_frequency_hz` is f_m = z_p·rpm/60 (docs/model.md §1).
 pub fn harmonic_spl(
     gamma: &TransferFunction,
     mesh_frequency_hz: f64,

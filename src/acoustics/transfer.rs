@@ -1,5 +1,5 @@
 //! Structure-borne transfer functions Γ_x(f), Γ_y(f) from the mesh-point
-//! accelerations to the sound pressure at the casing microphone (MODEL.md §9).
+//! accelerations to the sound pressure at the casing microphone (docs/model.md §9).
 //!
 //! Γ is in Pa per g (g = 9.80665 m/s²). It is either a pair of constants
 //! (`acoustics.gamma_x_pa_per_g`, `acoustics.gamma_y_pa_per_g`; defaults 0.4 and
@@ -66,7 +66,7 @@ struct Direction {
     phase_deg: Vec<f64>,
 }
 
-/// A measured transfer-function table (MODEL.md §9).
+/// A measured transfer-function table (docs/model.md §9).
 #[derive(Debug, Clone, PartialEq)]
 struct Table {
     /// Where the table came from (file path as given), for error messages.
@@ -87,7 +87,7 @@ enum Source {
 }
 
 /// The transfer functions Γ_x(f) (line of action) and Γ_y(f) (off the line of
-/// action), in Pa/g, complex (magnitude and phase). MODEL.md §9.
+/// action), in Pa/g, complex (magnitude and phase). docs/model.md §9.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TransferFunction {
     source: Source,

@@ -20,7 +20,7 @@ pub struct Quad {
     pub gy: f64,
 }
 
-/// One row of the harmonic table: single-sided peak amplitudes (MODEL.md §8).
+/// One row of the harmonic table: single-sided peak amplitudes (docs/model.md §8).
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct HarmonicRow {
     /// Mesh harmonic n (for `harmonics`) — absent for order rows.
@@ -41,7 +41,7 @@ pub struct HarmonicRow {
     /// Bearing forces, N.
     pub bearing_force_n: Quad,
     /// Sound pressure levels L_px, L_py and the range of the unknown relative
-    /// phase, dB re 20 µPa (MODEL.md §9). Absent for an order whose frequency
+    /// phase, dB re 20 µPa (docs/model.md §9). Absent for an order whose frequency
     /// the transfer-function file does not cover.
     pub spl_db: Option<SplLevels>,
 }
@@ -196,7 +196,7 @@ pub fn analyze_system(
 }
 
 /// Replace the dynamic channels of an LTI solution by the frequency response
-/// with modal damping (MODEL.md §7), driven by the excitation harmonics of the
+/// with modal damping (docs/model.md §7), driven by the excitation harmonics of the
 /// same period. (The time integration uses physical damping.)
 fn apply_modal_frequency_response(system: &GearSystem, sol: &mut PeriodicSolution) {
     let model = LtiModel::new(system, system.model.is_six_dof());

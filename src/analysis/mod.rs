@@ -1,5 +1,5 @@
 //! Offline analysis of operating points: steady-state harmonic tables
-//! (MODEL.md §8–§9), built on the dynamics and acoustics modules, and
+//! (docs/model.md §8–§9), built on the dynamics and acoustics modules, and
 //! sweeps of them over parameter grids.
 
 pub mod applicability;

@@ -2,7 +2,7 @@
 //!
 //! A [`Grid`] is one or two [`Axis`] values over numeric parameters; every grid
 //! point is the base [`ParamSet`] with the swept values applied, analysed by
-//! [`analyze`] (MODEL.md §8–§9). Points run in parallel on scoped threads and
+//! [`analyze`] (docs/model.md §8–§9). Points run in parallel on scoped threads and
 //! come back in grid order whatever the scheduling, so the output is
 //! deterministic. A point that fails keeps its error message; the others go on.
 //!

@@ -89,7 +89,7 @@ pub fn run(args: &AnalyzeArgs) -> crate::Result<()> {
     Ok(())
 }
 
-/// The SPL columns' names (MODEL.md §9): L_px, L_py and the thesis's range of the total
+/// The SPL columns' names (docs/model.md §9): L_px, L_py and the thesis's range of the total
 /// level, 10 log10(|p_x² ∓ p_y²|/p_ref²) (mean squares: an energy range, not the coherent one).
 const SPL_HEADER: [&str; 3] = ["L_px [dB]", "L_py [dB]", "L_x±y [dB]"];
 

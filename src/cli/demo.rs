@@ -215,7 +215,7 @@ fn summary(rig: &RunUp, run: &DemoRun) -> String {
         }
     }
     s.push_str(
-        "\nlevels in dB re 20 µPa at the casing (MODEL.md §9); range: \
+        "\nlevels in dB re 20 µPa at the casing (docs/model.md §9); range: \
          10·log10(|p_x² ∓ p_y²|/p_ref²) with rms pressures, the thesis's range of the total \
          level: the difference to the sum of the x and y paths' mean squares (docs/model.md §9), \
          not the coherent 20·log10(|p_x ∓ p_y|/p_ref)\n",

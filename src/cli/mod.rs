@@ -43,7 +43,7 @@ struct Cli {
 enum Command {
     /// Derived gear geometry, kinematics, mesh stiffness and static transmission error.
     Geometry(geometry::GeometryArgs),
-    /// Steady-state harmonic table of one operating point (MODEL.md §8–§9).
+    /// Steady-state harmonic table of one operating point (docs/model.md §8–§9).
     Analyze(analyze::AnalyzeArgs),
     /// The built-in run-up through the node's pipeline, with summary and plots.
     Demo(demo::DemoArgs),

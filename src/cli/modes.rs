@@ -1,5 +1,5 @@
 //! `gearnoise modes`: natural frequencies and mode shapes of the LTI models
-//! (MODEL.md §7). JSON keys are documented in `docs/modes-json.md`.
+//! (docs/model.md §7). JSON keys are documented in `docs/modes-json.md`.
 
 use clap::Args;
 use serde::Serialize;
@@ -71,7 +71,7 @@ pub fn run(args: &ModesArgs) -> crate::Result<()> {
 
 fn table(modes: &Modes) -> String {
     let mut s = String::from(
-        "6DOF LTI natural frequencies (undamped, K_b + k̄ v vᵀ; MODEL.md §7)\n\
+        "6DOF LTI natural frequencies (undamped, K_b + k̄ v vᵀ; docs/model.md §7)\n\
          mode  frequency [Hz]  dominant coordinate (kinetic-energy share)\n",
     );
     for (r, f) in modes.six_dof_hz.iter().enumerate() {

@@ -126,7 +126,7 @@ pub fn recover_bag(args: &RecoverArgs) -> crate::Result<()> {
         let why = report.damage.first().map_or(String::new(), |d| {
             format!(
                 " (first problem: {})",
-                crate::files::snippet_of(&d.reason, 200)
+                crate::snippet::snippet(&d.reason, 200)
             )
         });
         return Err(crate::Error::recording(

@@ -143,7 +143,7 @@ fn table(grid: &Grid, points: &[SweepPoint]) -> String {
     let harmonics = harmonic_count(points);
     let widths: Vec<usize> = grid.axes.iter().map(|a| a.name.len().max(10)).collect();
     let mut s = format!(
-        "{} grid points; L_px, L_py per mesh harmonic n in dB re 20 µPa (MODEL.md §9)\n",
+        "{} grid points; L_px, L_py per mesh harmonic n in dB re 20 µPa (docs/model.md §9)\n",
         points.len()
     );
     for (a, w) in grid.axes.iter().zip(&widths) {

@@ -1,4 +1,4 @@
-//! Order analysis of two signals on a common mesh-phase grid (MODEL.md §2,
+//! Order analysis of two signals on a common mesh-phase grid (docs/model.md §2,
 //! §8): pinion revolutions from the recorded speed, consecutive windows of
 //! whole revolutions, each signal resampled onto an equal-phase grid by
 //! windowed-sinc interpolation and transformed by one FFT, giving the

@@ -22,7 +22,7 @@ use super::CompareError;
 use crate::recording::BagReader;
 use crate::ros::{Extractor, MsgSet, Shape};
 
-/// Standard gravity, m/s² (MODEL.md §9).
+/// Standard gravity, m/s² (docs/model.md §9).
 pub const G: f64 = 9.80665;
 
 /// A stream named on the command line: `TOPIC:FIELD`.

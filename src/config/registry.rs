@@ -82,7 +82,7 @@ const fn p(
 
 use DefaultValue::{EmptyList, Float as F, Int as I, Word as W};
 
-/// Undulation kinds (MODEL.md §4).
+/// Undulation kinds (docs/model.md §4).
 pub const UNDULATION_KINDS: &[&str] = &[
     "smooth",
     "sinusoidal",
@@ -91,7 +91,7 @@ pub const UNDULATION_KINDS: &[&str] = &[
     "random_height",
     "measured",
 ];
-/// Random phase distributions (MODEL.md §4).
+/// Random phase distributions (docs/model.md §4).
 pub const PHASE_DISTRIBUTIONS: &[&str] = &[
     "uniform",
     "exponential",
@@ -104,7 +104,7 @@ macro_rules! undulation_params {
     ($gear:literal) => {
         [
             p(concat!("undulation.", $gear, ".kind"), "-", Kind::Choice(UNDULATION_KINDS), W("smooth"),
-              "surface undulation kind (MODEL.md §4)"),
+              "surface undulation kind (docs/model.md §4)"),
             p(concat!("undulation.", $gear, ".amplitude_um"), "µm", float(0.0, 1000.0), F(1.0),
               "undulation amplitude H (mean height for random_height)"),
             p(concat!("undulation.", $gear, ".harmonic"), "-", Kind::Int { min: 1, max: 1000 }, I(1),
@@ -159,7 +159,7 @@ const HEAD: &[ParamSpec] = &[
     p("bearings.gear.ky_mn_per_m", "MN/m", positive(1.0e6), F(6.9), "gear bearing stiffness off the line of action"),
     p("bearings.damping_ratio", "-", float(0.0, 2.0), F(0.05), "bearing damping ratio ζ_b (c = 2ζ_b√(km))"),
     p("mesh.stiffness.model", "-", Kind::Choice(&["simplified", "table", "analytical"]), W("simplified"),
-      "source of the pair stiffness k_pair(ū) (MODEL.md §3)"),
+      "source of the pair stiffness k_pair(ū) (docs/model.md §3)"),
     p("mesh.stiffness.mean_mn_per_m", "MN/m", positive(1.0e5), F(64.2), "mean mesh stiffness k̄ of the simplified model"),
     p("mesh.stiffness.double_to_single_ratio", "-", float(1.0, 4.0), F(1.5), "r = k_H/k_L of the simplified model"),
     p("mesh.stiffness.ramp_width", "mesh cycles", positive(0.5), F(0.02),
@@ -168,7 +168,7 @@ const HEAD: &[ParamSpec] = &[
       "CSV stiffness table: roll_position or roll_angle_deg, stiffness_n_per_m, optional torque_nm"),
     p("mesh.damping_ratio", "-", float(0.0, 2.0), F(0.05), "mean mesh damping ratio ζ_m"),
     p("friction.model", "-", Kind::Choice(&["none", "coulomb", "benedict_kelley", "xu_ehl", "smoothed_coulomb"]),
-      W("coulomb"), "sliding friction model (MODEL.md §5)"),
+      W("coulomb"), "sliding friction model (docs/model.md §5)"),
     p("friction.mu0", "-", float(0.0, 1.0), F(0.04), "Coulomb coefficient μ0 (also μ_avg of smoothed_coulomb)"),
     p("friction.viscosity_mpa_s", "mPa·s", positive(1.0e5), F(15.0), "lubricant dynamic viscosity η"),
     p("friction.roughness_um", "µm", float(0.0, 1.1), F(0.4), "average surface roughness H_avg"),
@@ -187,14 +187,14 @@ const TAIL: &[ParamSpec] = &[
       "CSV of Γ(f): frequency_hz, magnitude_pa_per_g or magnitude_db (+ _x/_y), optional phase_deg"),
 ];
 
-/// Analysis options of the dynamic models (MODEL.md §6–§9).
+/// Analysis options of the dynamic models (docs/model.md §6–§9).
 const ANALYSIS: &[ParamSpec] = &[
     p(
         "analysis.model",
         "-",
         Kind::Choice(&["6dof-ltv", "1dof-ltv", "6dof-lti", "1dof-lti"]),
         W("6dof-ltv"),
-        "dynamic model (MODEL.md §6–§7)",
+        "dynamic model (docs/model.md §6–§7)",
     ),
     p(
         "analysis.freeze",

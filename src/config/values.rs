@@ -246,7 +246,7 @@ impl std::default::Default for ParamSet {
 }
 
 impl ParamSet {
-    /// The built-in `nasa-glenn` preset (MODEL.md §10).
+    /// The built-in `nasa-glenn` preset (docs/model.md §10).
     pub fn nasa_glenn() -> Self {
         let values = registry::all()
             .map(|s| (s.name, Value::from_default(s)))

@@ -5,7 +5,7 @@ use super::system::{Excitation, GearSystem};
 use crate::excitation::{solve_static_contact, MeshInstant, PairInstant};
 use crate::gear::MAX_PAIRS;
 
-/// One effective mesh pair: N = k δ + c δ̇, δ = vᵀq − e (MODEL.md §6).
+/// One effective mesh pair: N = k δ + c δ̇, δ = vᵀq − e (docs/model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EffectivePair {
     /// Stiffness k_i, N/m.
@@ -82,7 +82,7 @@ fn net_dh_rate(system: &GearSystem, inst: &MeshInstant, phase_rate: f64, torque_
 
 /// The coefficients at mesh phase Φ (cycles), pinion speed Ω_p (rad/s) and
 /// pinion torque T_p (N·m) for the system's model kind, freeze and excitation,
-/// with the reporting quantities (net Δh, ε; MODEL.md §4) filled in.
+/// with the reporting quantities (net Δh, ε; docs/model.md §4) filled in.
 #[inline(always)]
 pub fn mesh_coefficients(
     system: &GearSystem,
@@ -118,7 +118,7 @@ pub fn dynamic_coefficients(
 
 /// Fill in the reporting quantities of `out` from the mesh instant they were
 /// made of: the stiffness-weighted net Δh and the loaded static transmission
-/// error ε of MODEL.md §4 (both m).
+/// error ε of docs/model.md §4 (both m).
 #[inline]
 pub fn report(system: &GearSystem, inst: &MeshInstant, torque_nm: f64, out: &mut MeshCoefficients) {
     let load = torque_nm / system.mesh.pair.base_radius_p;
@@ -128,7 +128,7 @@ pub fn report(system: &GearSystem, inst: &MeshInstant, torque_nm: f64, out: &mut
 
 /// ε of [`solve_static_contact`] alone, with the same arithmetic in the same
 /// order (so the same bits), without building the load table: Σ_i k_i
-/// max(0, ε − e_i) = W with the pairs brought in by increasing e_i (MODEL.md §4).
+/// max(0, ε − e_i) = W with the pairs brought in by increasing e_i (docs/model.md §4).
 #[inline]
 pub fn static_te(inst: &MeshInstant, load: f64) -> f64 {
     let mut order = [(0.0_f64, 0.0_f64); MAX_PAIRS];
@@ -202,7 +202,7 @@ pub fn coefficients_from_instant(
         ste: 0.0,
     };
     if system.model.is_lti() {
-        // One pair with the mesh-cycle means (MODEL.md §7); excitation: net Δh(t).
+        // One pair with the mesh-cycle means (docs/model.md §7); excitation: net Δh(t).
         let (e, e_rate) = match system.excitation {
             Excitation::Undulation => (
                 inst.net_dh(),

@@ -1,5 +1,5 @@
 //! Equations of motion of the 6DOF and 1DOF models in elastic coordinates
-//! (MODEL.md §6–§7). The torsional rigid-body mode carries no mesh force, so the
+//! (docs/model.md §6–§7). The torsional rigid-body mode carries no mesh force, so the
 //! state is z = [y_p, x_p, ξ, x_g, y_g] with ξ = r_bp θ_p − r_bg θ_g, and θ̈_p,
 //! θ̈_g come from the force balance.
 
@@ -143,7 +143,7 @@ pub fn motion(
     }
 }
 
-/// The reported output channels (MODEL.md §6 outputs, §8 harmonics).
+/// The reported output channels (docs/model.md §6 outputs, §8 harmonics).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Channel {
     /// Net surface displacement Δh, m.

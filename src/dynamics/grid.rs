@@ -1,4 +1,4 @@
-//! Event-aligned integration grid in mesh phase (MODEL.md §8): every step ends
+//! Event-aligned integration grid in mesh phase (docs/model.md §8): every step ends
 //! on the known event phases (pair entry/exit, stiffness kinks, pitch-point
 //! crossings, tip-relief starts) so that each step sees smooth coefficients.
 

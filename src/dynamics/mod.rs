@@ -1,4 +1,4 @@
-//! The dynamic models (MODEL.md §6–§8): the gear system, LTV and LTI models,
+//! The dynamic models (docs/model.md §6–§8): the gear system, LTV and LTI models,
 //! time integration and periodic steady state. No I/O, no clocks.
 
 pub mod coefficients;

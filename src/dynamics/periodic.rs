@@ -1,4 +1,4 @@
-//! Periodic steady state at a fixed operating point (MODEL.md §8) by two
+//! Periodic steady state at a fixed operating point (docs/model.md §8) by two
 //! independent methods: transient integration until the state repeats, and
 //! shooting with the monodromy matrix. Both integrate with classical RK4 on the
 //! event-aligned grid of [`super::grid`]; Fourier coefficients of every output

@@ -1,4 +1,4 @@
-//! The periodic steady state (MODEL.md §8) with the exact one-cycle
+//! The periodic steady state (docs/model.md §8) with the exact one-cycle
 //! propagator of [`super::propagator`]: the period map over P mesh cycles is
 //! x_{k+1} = M x_k + f_k (M the one-cycle transition, f_k the response to the
 //! forcing of cycle k), so shooting costs a few 10×10 products per cycle, and

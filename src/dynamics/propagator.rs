@@ -1,5 +1,5 @@
 //! Exact one-cycle propagators of the linear models at constant speed and
-//! torque (MODEL.md §2, §6–§8).
+//! torque (docs/model.md §2, §6–§8).
 //!
 //! Without contact loss the model is linear, ẋ = A(Φ) x + b(t), and at a fixed
 //! operating point A(Φ) (k_i, c_i, μ_i, X_i) repeats every mesh cycle. The
@@ -8,7 +8,7 @@
 //! h_j = H_j sin(κζ + φ_j) = H_j cos φ_j · sin κζ + H_j sin φ_j · cos κζ, a part
 //! linear in the per-tooth coefficients (H_j cos φ_j, H_j sin φ_j) of the teeth
 //! that the pair slots hold during the cycle (slot i holds engagement
-//! k − (n − i) through the whole of cycle k, MODEL.md §2).
+//! k − (n − i) through the whole of cycle k, docs/model.md §2).
 //!
 //! [`CycleTable`] integrates, once, with classical RK4 on the event-aligned grid
 //! of [`super::grid::period_steps`], the augmented columns

@@ -1,4 +1,4 @@
-//! Transient simulation under varying speed and torque (MODEL.md §2, §6):
+//! Transient simulation under varying speed and torque (docs/model.md §2, §6):
 //! the model state plus the mesh phase, advanced block by block with time
 //! passed in. The same calls always give bit-identical outputs (no clocks, no
 //! threads, no globals).

@@ -1,5 +1,5 @@
 //! The constant-speed path of [`Simulator::advance`]: the exact one-cycle
-//! propagator of [`CycleTable`] (MODEL.md §6–§8).
+//! propagator of [`CycleTable`] (docs/model.md §6–§8).
 //!
 //! Within a block the state is known exactly (up to the RK4 discretisation of
 //! the table's grid) at every grid node of every cycle: the node state is

@@ -1,8 +1,8 @@
 //! A work bound from the model's own inputs: the integration step must
-//! resolve the highest natural frequency, or RK4 (MODEL.md §8) diverges and
+//! resolve the highest natural frequency, or RK4 (docs/model.md §8) diverges and
 //! the steady-state solvers chase non-finite numbers without end.
 //!
-//! The bound is on the eigenvalues λ of the LTI state matrix (MODEL.md §7,
+//! The bound is on the eigenvalues λ of the LTI state matrix (docs/model.md §7,
 //! K = K_b + k̄ v vᵀ, C = C_b + c̄ v vᵀ, friction left out): the undamped
 //! ω_r² are ≥ 0, so ω_max² ≤ Σ ω_r² = tr(M⁻¹K), and the damping rates sum to
 //! at most tr(M⁻¹C), so |λ| ≤ ω̂ = tr(M⁻¹C) + √tr(M⁻¹K): in closed form,

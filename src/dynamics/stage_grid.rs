@@ -1,6 +1,6 @@
 //! The equations of motion of a linear model at the RK4 stage points of one
 //! mesh cycle's grid, reduced to what stepping many columns at once needs
-//! (MODEL.md §6). Without contact loss every mesh force is linear in the
+//! (docs/model.md §6). Without contact loss every mesh force is linear in the
 //! mesh deflection δ = ξ + x_p − x_g and its rate δ̇, so at a stage point
 //!
 //! ```text

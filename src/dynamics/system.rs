@@ -1,4 +1,4 @@
-//! The gear system of MODEL.md §6: masses, inertias, bearings and the mesh,
+//! The gear system of docs/model.md §6: masses, inertias, bearings and the mesh,
 //! with the analysis switches (freeze, contact loss, excitation).
 
 use super::equations::DOF;
@@ -7,7 +7,7 @@ use crate::config::ParamSet;
 use crate::error::Result;
 use crate::excitation::MeshModel;
 
-/// Bearing stiffness and damping per direction (MODEL.md §3, §6).
+/// Bearing stiffness and damping per direction (docs/model.md §3, §6).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bearings {
     /// Pinion bearing stiffness along X (line of action) and Y, N/m.
@@ -114,7 +114,7 @@ pub struct ModalDamping {
     pub gain: [[f64; DOF]; 6],
 }
 
-/// Everything the dynamic models need (MODEL.md §6–§7). SI units.
+/// Everything the dynamic models need (docs/model.md §6–§7). SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GearSystem {
     pub mesh: MeshModel,
@@ -137,7 +137,7 @@ pub struct GearSystem {
     /// held when friction is frozen in the LTV models.
     pub mean_friction: f64,
     /// The LTI friction coefficient: +μ0 without reversal whatever the LTV
-    /// friction model (MODEL.md §7); 0 when `friction.model = none`.
+    /// friction model (docs/model.md §7); 0 when `friction.model = none`.
     pub lti_friction: f64,
 }
 

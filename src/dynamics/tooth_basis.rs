@@ -1,5 +1,5 @@
 //! The split of a linear model's forcing that the exact propagators rely on
-//! (MODEL.md §2, §4): a mesh-periodic part (torque, tip relief, surfaces that
+//! (docs/model.md §2, §4): a mesh-periodic part (torque, tip relief, surfaces that
 //! are the same on every tooth) and, for per-tooth sine undulations
 //! h_j = H_j sin(κζ + φ_j) = H_j cos φ_j · sin κζ + H_j sin φ_j · cos κζ, a part
 //! linear in the per-tooth coefficients (H_j cos φ_j, H_j sin φ_j) of the teeth
@@ -53,7 +53,7 @@ pub struct ToothBasis {
     tooth_coefficients: [Vec<(f64, f64)>; 2],
 }
 
-/// ζ(u) and dζ/du of a contact at u on `side` for `coordinate` (MODEL.md §4).
+/// ζ(u) and dζ/du of a contact at u on `side` for `coordinate` (docs/model.md §4).
 fn coordinate_at(pair: &GearPair, coordinate: Coordinate, side: GearSide, u: f64) -> (f64, f64) {
     match (coordinate, side) {
         (Coordinate::Roll, _) => (u - pair.u_start, 1.0),
@@ -165,7 +165,7 @@ impl ToothBasis {
                 let u = slots[t.slot].u;
                 let (zeta, dzeta) = coordinate_at(pair, surface.coordinate(), t.side, u);
                 let (s, c) = (kappa * zeta).sin_cos();
-                // Δh = h_g − h_p (MODEL.md §4).
+                // Δh = h_g − h_p (docs/model.md §4).
                 let sign = match t.side {
                     GearSide::Pinion => -1.0,
                     GearSide::Gear => 1.0,

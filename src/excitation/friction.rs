@@ -1,4 +1,4 @@
-//! Sliding friction coefficient μ_i of one contact (MODEL.md §5).
+//! Sliding friction coefficient μ_i of one contact (docs/model.md §5).
 //!
 //! Sign convention: μ < 0 in approach (u < u_P), μ > 0 in recess, so that the
 //! nominal friction power −Σ μ_i N_i v_s,i is never positive.
@@ -6,17 +6,17 @@
 use crate::config::ParamSet;
 use crate::gear::GearPair;
 
-/// Regression coefficients b1..b9 of Xu's EHL friction formula (MODEL.md §5 III).
+/// Regression coefficients b1..b9 of Xu's EHL friction formula (docs/model.md §5 III).
 const XU_B: [f64; 9] = [
     -8.916465, 1.03303, 1.036077, -0.354068, 2.812084, -0.100601, 0.752755, -0.390958, 0.620305,
 ];
 
 /// Floor of the sliding, sum and entraining velocities in models II and III,
-/// m/s (MODEL.md §5 floors |v_s| at 0.01 m/s; the same floor keeps v_d and
+/// m/s (docs/model.md §5 floors |v_s| at 0.01 m/s; the same floor keeps v_d and
 /// v_e finite at standstill, where the formulas would diverge).
 const MIN_SPEED: f64 = 0.01;
 
-/// A friction model (MODEL.md §5, models I–IV, or none).
+/// A friction model (docs/model.md §5, models I–IV, or none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrictionModel {
     /// No friction: μ = 0.

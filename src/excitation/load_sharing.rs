@@ -1,4 +1,4 @@
-//! Quasi-static load sharing and the loaded static transmission error ε (MODEL.md §4).
+//! Quasi-static load sharing and the loaded static transmission error ε (docs/model.md §4).
 
 use super::mesh::{MeshInstant, MeshModel};
 use crate::gear::MAX_PAIRS;

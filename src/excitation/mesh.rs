@@ -1,5 +1,5 @@
 //! Everything the dynamics needs of the mesh at one instant: k_i, c_i, μ_i,
-//! X_i, Δh_i, Δḣ_i for every pair slot (MODEL.md §2–§5).
+//! X_i, Δh_i, Δḣ_i for every pair slot (docs/model.md §2–§5).
 
 use super::friction::FrictionModel;
 use super::stiffness::StiffnessSource;
@@ -22,7 +22,7 @@ pub struct PairInstant {
     pub stiffness: f64,
     /// Pair damping c_i, N·s/m.
     pub damping: f64,
-    /// Friction coefficient μ_i (signed, MODEL.md §5).
+    /// Friction coefficient μ_i (signed, docs/model.md §5).
     pub friction: f64,
     /// Moment arms X_pi, X_gi, m.
     pub arm_p: f64,
@@ -150,7 +150,7 @@ impl MeshModel {
     /// and pinion torque T_p (N·m).
     ///
     /// The hot path of the dynamics: the slots are those of
-    /// [`crate::gear::pair_slots`] (MODEL.md §2), computed inline with two
+    /// [`crate::gear::pair_slots`] (docs/model.md §2), computed inline with two
     /// integer remainders per call instead of two per slot.
     #[inline]
     pub fn evaluate(&self, phase: f64, omega_p: f64, torque_nm: f64) -> MeshInstant {
@@ -219,7 +219,7 @@ impl MeshModel {
             jp = if jp + 1 == zp { 0 } else { jp + 1 };
             jg = if jg + 1 == zg { 0 } else { jg + 1 };
         }
-        // Friction uses the quasi-static pair load W_i = W k_i / Σk (MODEL.md §5).
+        // Friction uses the quasi-static pair load W_i = W k_i / Σk (docs/model.md §5).
         let load = torque_nm / pair.base_radius_p;
         for out in inst.pairs[..count].iter_mut().filter(|p| p.in_contact) {
             let pair_load = if total_k > 0.0 {

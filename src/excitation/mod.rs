@@ -1,4 +1,4 @@
-//! Mesh excitation sources (MODEL.md §3–§5): stiffness, friction, undulation,
+//! Mesh excitation sources (docs/model.md §3–§5): stiffness, friction, undulation,
 //! tip relief, load sharing, and their evaluation per pair and instant.
 
 pub mod csv;

@@ -1,4 +1,4 @@
-//! Linear tip relief, the same on both gears (MODEL.md §4).
+//! Linear tip relief, the same on both gears (docs/model.md §4).
 
 use crate::config::ParamSet;
 use crate::gear::GearPair;

@@ -1,4 +1,4 @@
-//! External spur gear pair geometry (MODEL.md §1). SI units throughout.
+//! External spur gear pair geometry (docs/model.md §1). SI units throughout.
 
 use super::kinematics::MAX_PAIRS;
 use crate::config::ParamSet;
@@ -35,7 +35,7 @@ pub struct PairSpec {
 }
 
 impl PairSpec {
-    /// The reference "NASA Glenn" pair of MODEL.md §1.
+    /// The reference "NASA Glenn" pair of docs/model.md §1.
     pub fn nasa_glenn() -> Self {
         Self::from_params(&ParamSet::nasa_glenn())
     }
@@ -96,7 +96,7 @@ fn gcd(a: u64, b: u64) -> u64 {
 }
 
 impl GearPair {
-    /// Derive the geometry and reject pairs that cannot mesh (MODEL.md §1).
+    /// Derive the geometry and reject pairs that cannot mesh (docs/model.md §1).
     pub fn new(spec: PairSpec) -> Result<Self> {
         let zp = f64::from(spec.pinion.teeth);
         let zg = f64::from(spec.gear.teeth);
@@ -174,7 +174,7 @@ impl GearPair {
                 format!("tip diameters giving a contact ratio ≥ 1 (σ = {contact_ratio:.4})"),
             ));
         }
-        // The pair slots of MODEL.md §2 are held in fixed arrays of MAX_PAIRS.
+        // The pair slots of docs/model.md §2 are held in fixed arrays of MAX_PAIRS.
         if contact_ratio >= MAX_PAIRS as f64 {
             return Err(Error::invalid(
                 "gear.pinion.outside_diameter_mm",
@@ -332,7 +332,7 @@ impl GearPair {
     }
 }
 
-/// Sliding, rolling and entraining velocities of one contact (MODEL.md §1), m/s.
+/// Sliding, rolling and entraining velocities of one contact (docs/model.md §1), m/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactVelocities {
     /// v_s = Ω_p u − Ω_g (T1T2 − u), zero at the pitch point.

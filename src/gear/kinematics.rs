@@ -1,4 +1,4 @@
-//! Mesh kinematics (MODEL.md §2): mesh phase, pair slots, engaged teeth.
+//! Mesh kinematics (docs/model.md §2): mesh phase, pair slots, engaged teeth.
 
 use super::geometry::GearPair;
 
@@ -42,7 +42,7 @@ impl MeshPosition {
     }
 }
 
-/// The pair slots i = 0..=n at mesh phase Φ (MODEL.md §2). Returns the slots and
+/// The pair slots i = 0..=n at mesh phase Φ (docs/model.md §2). Returns the slots and
 /// their number (n + 1); slots out of contact are included with `in_contact = false`.
 pub fn pair_slots(pair: &GearPair, phase: f64) -> ([PairSlot; MAX_PAIRS], usize) {
     let pos = MeshPosition::from_phase(phase);

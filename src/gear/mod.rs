@@ -1,4 +1,4 @@
-//! Gear pair geometry and mesh kinematics (MODEL.md §1–§2). Pure, no state.
+//! Gear pair geometry and mesh kinematics (docs/model.md §1–§2). Pure, no state.
 
 mod geometry;
 mod kinematics;

@@ -1,4 +1,4 @@
-//! Order tracking (MODEL.md §8): samples taken at uniform times carry their mesh
+//! Order tracking (docs/model.md §8): samples taken at uniform times carry their mesh
 //! phase; harmonics are Fourier integrals in mesh phase over whole revolutions
 //! of the pinion, so mesh harmonics are exact whatever the speed does.
 

@@ -205,7 +205,7 @@ pub fn line_chart_marked(
 /// (from 0, slowest first) is drawn shifted up by k·`offset_per_step` (in
 /// the units of the levels, e.g. 20 dB), labelled with its rpm at its right
 /// end. `x_label` names frequency (Hz) or harmonic order; `y_label` the level
-/// (e.g. "SPL (dB re 20 µPa)"); the offset is appended to it. MODEL.md §9.
+/// (e.g. "SPL (dB re 20 µPa)"); the offset is appended to it. docs/model.md §9.
 pub fn waterfall(
     path_stem: impl AsRef<Path>,
     title: &str,
@@ -282,9 +282,9 @@ pub fn waterfall(
 }
 
 /// A Campbell diagram: the mesh-harmonic lines f = n·z·rpm/60 (Hz, n = 1..=
-/// `mesh_harmonics`, z = `teeth` of the pinion, MODEL.md §1) over `rpm_range`
+/// `mesh_harmonics`, z = `teeth` of the pinion, docs/model.md §1) over `rpm_range`
 /// (rpm, lo < hi), with horizontal dashed lines at the natural frequencies (Hz,
-/// MODEL.md §7; values ≤ 0 such as the rigid-body mode, and non-finite values,
+/// docs/model.md §7; values ≤ 0 such as the rigid-body mode, and non-finite values,
 /// are left out) and circles where a harmonic crosses one (a resonance speed
 /// 60·f_r/(n·z) rpm).
 pub fn campbell(

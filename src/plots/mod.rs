@@ -6,11 +6,11 @@
 //! or `/usr/share/fonts` are read at build or run time.
 //!
 //! - [`line_chart`], x–y lines with a legend (e.g. a spectrum, or SPL vs rpm);
-//! - [`waterfall`], spectra (SPL vs frequency or harmonic order, MODEL.md §9)
+//! - [`waterfall`], spectra (SPL vs frequency or harmonic order, docs/model.md §9)
 //!   stacked by rpm with a level offset per rpm step;
 //! - [`heat_map`], a value over (x, y), e.g. SPL over (rpm, torque);
-//! - [`campbell`], mesh-harmonic lines f = n·z·rpm/60 (MODEL.md §1) over the
-//!   natural frequencies (MODEL.md §7).
+//! - [`campbell`], mesh-harmonic lines f = n·z·rpm/60 (docs/model.md §1) over the
+//!   natural frequencies (docs/model.md §7).
 //!
 //! Non-finite points (NaN, ±inf, e.g. the −inf level of a zero pressure) are
 //! skipped; a line is broken where they were. Axis ranges follow the finite

@@ -336,7 +336,7 @@ fn dropped_metadata(idx: &mut FileIndex) -> String {
     let names: Vec<String> = std::mem::take(&mut idx.metadata)
         .into_keys()
         .filter(|n| n != super::ROSBAG2_METADATA_RECORD)
-        .map(|n| format!("`{}`", crate::files::snippet_of(&n, 64)))
+        .map(|n| format!("`{}`", crate::snippet::snippet(&n, 64)))
         .collect();
     if names.is_empty() {
         return String::new();

@@ -1,4 +1,4 @@
-//! `gearnoise geometry`: the derived data an LDP user expects (MODEL.md §1–§4).
+//! `gearnoise geometry`: the derived data an LDP user expects (docs/model.md §1–§4).
 
 use serde::Serialize;
 

@@ -253,7 +253,7 @@ pub struct ShaftState {
 }
 
 /// `gearnoise_msgs/SurfaceProfile`: the tooth surface undulation of one gear
-/// (MODEL.md §4; the `undulation.<gear>.*` parameters, with the measured
+/// (docs/model.md §4; the `undulation.<gear>.*` parameters, with the measured
 /// traces inline instead of `trace_file`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct SurfaceProfile {
@@ -297,7 +297,7 @@ impl SurfaceProfile {
 }
 
 /// `gearnoise_msgs/VibrationBlock`: consecutive equally spaced samples of the
-/// sensor outputs (MODEL.md §6); all arrays have the block's sample count.
+/// sensor outputs (docs/model.md §6); all arrays have the block's sample count.
 /// x = along the line of action, y = perpendicular; p = pinion, g = gear.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct VibrationBlock {
@@ -332,7 +332,7 @@ pub struct VibrationBlock {
 }
 
 /// `gearnoise_msgs/HarmonicLevel`: one mesh harmonic's peak amplitudes
-/// (MODEL.md §8) and sound pressure levels (§9).
+/// (docs/model.md §8) and sound pressure levels (§9).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct HarmonicLevel {
     /// Harmonic number n of the mesh frequency (1 = mesh frequency).

@@ -24,7 +24,7 @@ pub struct CheckSpec {
 }
 
 /// The measured transfer functions of the NASA rig at the first five mesh
-/// harmonics at 4875 rpm (MODEL.md §9), the file shipped as an example.
+/// harmonics at 4875 rpm (docs/model.md §9), the file shipped as an example.
 const MEASURED_GAMMA_CSV: &str = include_str!("../../launch-configs/nasa_rig_transfer.csv");
 
 /// The steady-state table of `base` with `sets` applied (shooting).

@@ -35,7 +35,10 @@ fn a_bare_replay_takes_the_bag_and_the_output_names_parameters_rate_and_files() 
     );
     assert!(out.status.success(), "{stderr}");
     let lines: Vec<&str> = stdout.lines().collect();
-    assert_eq!(lines[0], "parameters: as recorded in the bag, from its MCAP metadata record", "{stdout}");
+    assert_eq!(
+        lines[0], "parameters: as recorded in the bag, from its MCAP metadata record",
+        "{stdout}"
+    );
     assert!(
         lines[1].starts_with("measured  /rig/accel_pinion:data"),
         "{stdout}"

@@ -1,5 +1,5 @@
 //! Δḣ_i from the analytic derivative against a central finite difference of
-//! Δh_i in mesh phase: Δḣ = dΔh/dΦ · z_p Ω_p/(2π) (MODEL.md §2, §4).
+//! Δh_i in mesh phase: Δḣ = dΔh/dΦ · z_p Ω_p/(2π) (docs/model.md §2, §4).
 
 use gearnoise::excitation::MeshModel;
 

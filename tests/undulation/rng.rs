@@ -45,7 +45,7 @@ fn generators_match_their_published_reference_outputs() {
 }
 
 /// Values computed once with this generator; they must never change (the
-/// reproducibility contract of MODEL.md §4).
+/// reproducibility contract of docs/model.md §4).
 #[test]
 fn stored_values_for_seed_1() {
     let mut x = Xoshiro256StarStar::seed_from_u64(1);

@@ -1,4 +1,4 @@
-//! Frequency responses of the LTI models (MODEL.md §7):
+//! Frequency responses of the LTI models (docs/model.md §7):
 //! q(ω) = [K − ω²M + iωC]⁻¹ Q(ω), Q(ω) = (v − μ w̄)(k̄ + iω c̄) Δh(ω).
 //!
 //! Every amplitude is a complex phasor: X at ω stands for Re(X e^{iωt}).
@@ -8,7 +8,7 @@ use nalgebra::{Complex, Matrix6, Vector6};
 use super::matrices::{LtiMatrices, OneDofLti, TG, TP, XG, XP, YG, YP};
 use crate::dynamics::GearSystem;
 
-/// Bearing forces F_B = (k + iωc) x per direction (MODEL.md §6), N. They are
+/// Bearing forces F_B = (k + iωc) x per direction (docs/model.md §6), N. They are
 /// the bearing elements' forces, with the physical bearing dampers also when
 /// the LTI uses modal damping.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -119,7 +119,7 @@ impl LtiModel {
 
 /// The complex response of the 6DOF (`six_dof`) or 1DOF LTI of `system` at ω
 /// (rad/s) to a net excitation Δh(ω) (m, complex amplitude; Δḣ = iωΔh), with
-/// the damping of `system.lti_damping` (MODEL.md §7). Units: m, rad, m/s², N.
+/// the damping of `system.lti_damping` (docs/model.md §7). Units: m, rad, m/s², N.
 /// For sweeps build an [`LtiModel`] once instead.
 pub fn lti_response(
     system: &GearSystem,
@@ -147,7 +147,7 @@ fn six_dof_response(m: &LtiMatrices, omega: f64, dh: Complex<f64>) -> LtiRespons
             .solve(&force)
             .unwrap_or_else(|| Vector6::repeat(Complex::new(f64::NAN, f64::NAN)))
     };
-    // Accelerations from the force balance M q̈ = Q − (K + iωC) q (MODEL.md §6),
+    // Accelerations from the force balance M q̈ = Q − (K + iωC) q (docs/model.md §6),
     // not by differentiation; equal to −ω² q up to rounding.
     let residual = force - dynamic * q;
     let acc = Vector6::from_fn(|i, _| residual[i] / m.mass[(i, i)]);

@@ -1,11 +1,11 @@
-//! The LTI model matrices of MODEL.md §7 (6DOF and 1DOF), SI units.
+//! The LTI model matrices of docs/model.md §7 (6DOF and 1DOF), SI units.
 
 use nalgebra::{Matrix6, Vector6};
 
 use super::modes::SixDofModes;
 use crate::dynamics::{GearSystem, LtiDamping};
 
-/// Names of the 6DOF coordinates, in the order of q (MODEL.md §6).
+/// Names of the 6DOF coordinates, in the order of q (docs/model.md §6).
 pub const COORDINATES: [&str; 6] = ["y_p", "x_p", "theta_p", "theta_g", "x_g", "y_g"];
 
 /// Units of the 6DOF coordinates, in the order of q.
@@ -19,7 +19,7 @@ pub(crate) const TG: usize = 3;
 pub(crate) const XG: usize = 4;
 pub(crate) const YG: usize = 5;
 
-/// The 6DOF LTI model (MODEL.md §7 applied to §6):
+/// The 6DOF LTI model (docs/model.md §7 applied to §6):
 /// M q̈ + C q̇ + K q = Q with q = [y_p, x_p, θ_p, θ_g, x_g, y_g] (m, rad).
 ///
 /// K and C are not symmetric when μ ≠ 0 (the friction force μN acts along Y and
@@ -158,7 +158,7 @@ impl LtiMatrices {
     }
 }
 
-/// The 1DOF LTI model (MODEL.md §7) in the DTE ξ = r_bp θ_p − r_bg θ_g, as
+/// The 1DOF LTI model (docs/model.md §7) in the DTE ξ = r_bp θ_p − r_bg θ_g, as
 /// 1×1 "matrices": dividing §7's
 /// ξ̈ = T_p (r_bp/J_p + r_bg²/(r_bp J_g)) − N [r_bp (r_bp + μX̄_p)/J_p + r_bg (r_bg + μX̄_g)/J_g],
 /// N = k̄ (ξ − Δh) + c̄ (ξ̇ − Δḣ), by Γ₀ = r_bp²/J_p + r_bg²/J_g = 1/m_e gives

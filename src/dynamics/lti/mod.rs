@@ -1,10 +1,10 @@
-//! The linear time-invariant models of MODEL.md §7: the 6DOF and 1DOF gear
+//! The linear time-invariant models of docs/model.md §7: the 6DOF and 1DOF gear
 //! models with every mesh coefficient replaced by its mesh-cycle average.
 //!
 //! One pair with k̄ (N/m), c̄ = 2 ζ_m sqrt(k̄ m_e) (N·s/m), the pitch-point moment
 //! arms X̄_p = u_P, X̄_g = T1T2 − u_P (m), and μ = +μ0 without reversal
 //! ([`GearSystem::lti_friction`](crate::dynamics::GearSystem)). With
-//! q = [y_p, x_p, θ_p, θ_g, x_g, y_g] (m, m, rad, rad, m, m), MODEL.md §6 in
+//! q = [y_p, x_p, θ_p, θ_g, x_g, y_g] (m, m, rad, rad, m, m), docs/model.md §6 in
 //! matrix form becomes
 //!
 //! ```text

@@ -1,5 +1,5 @@
 //! Natural frequencies and mass-normalised modes of the LTI models
-//! (MODEL.md §7): the undamped symmetric problem (K_b + k̄ v vᵀ) φ = ω² M φ.
+//! (docs/model.md §7): the undamped symmetric problem (K_b + k̄ v vᵀ) φ = ω² M φ.
 
 use std::f64::consts::PI;
 
@@ -116,7 +116,7 @@ impl SixDofModes {
     }
 }
 
-/// Natural frequencies of both LTI models (MODEL.md §7).
+/// Natural frequencies of both LTI models (docs/model.md §7).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Modes {
     /// The six 6DOF LTI natural frequencies, ascending, Hz; the first is the
@@ -144,7 +144,7 @@ impl Modes {
 }
 
 /// The natural frequencies and mass-normalised modes of the 6DOF and 1DOF LTI
-/// models of `system` (MODEL.md §7: undamped, symmetric, no friction).
+/// models of `system` (docs/model.md §7: undamped, symmetric, no friction).
 pub fn natural_frequencies(system: &GearSystem) -> Modes {
     let modes = SixDofModes::of(system);
     let mass = [

@@ -1,4 +1,4 @@
-//! Analytical pair stiffness by the potential-energy method (MODEL.md §3, source 3).
+//! Analytical pair stiffness by the potential-energy method (docs/model.md §3, source 3).
 //!
 //! k_pair(ū) is computed from the geometry and material of [`GearPair`] alone:
 //!
@@ -12,7 +12,7 @@
 //! J. Mech. Des. 126, 2004), and the constant Hertzian stiffness of Yang & Lin,
 //! k_h = π E b / (4 (1 − ν²)). All quantities are SI (m, N, Pa); the table is
 //! load-independent (its only curve has `torque_nm = 0`): load dependence comes
-//! from the load-sharing solve of MODEL.md §4 with tip relief.
+//! from the load-sharing solve of docs/model.md §4 with tip relief.
 //!
 //! # Tooth geometry (interpretation)
 //!
@@ -30,7 +30,7 @@
 //!   function": x = r sin(ψ_b − inv α_r).
 //! - Contact: a contact at u on the line of action lies at the pinion roll
 //!   parameter t = u / r_bp and at the gear roll parameter t = (T1T2 − u)/r_bg
-//!   (MODEL.md §1). The load acts along the line of action, i.e. normal to the
+//!   (docs/model.md §1). The load acts along the line of action, i.e. normal to the
 //!   flank; the load angle α_1 between the force and the x axis (the normal to
 //!   the centreline) is α_1 = τ_c = t_c − ψ_b (negative near the base circle).
 //!   The force line crosses the centreline at y_i = y_c − x_c tan α_1, so the
@@ -94,7 +94,7 @@
 //! Lin and Tian, appropriate for narrow faces such as the reference gear's
 //! (b = 2 m). For the reference gear the defaults give a peak pair stiffness
 //! of 78.2 MN/m at the pitch point and a mean mesh stiffness of 110 MN/m,
-//! inside the ISO 6336-1 bands of MODEL.md §3 (72–80 and 103–115 MN/m); the
+//! inside the ISO 6336-1 bands of docs/model.md §3 (72–80 and 103–115 MN/m); the
 //! radially extrapolated S_f gives 62.6 MN/m. The bore radius matters through
 //! the body term: r_int/r_f = 0.3 / 0.4 / 0.6 / 0.7 give a peak of 64.9 /
 //! 73.3 / 81.4 / 83.6 MN/m (mean 93 / 104 / 114 / 117 MN/m). The body (foundation) term is
@@ -519,7 +519,7 @@ fn check_options(o: &AnalyticalOptions) -> Result<()> {
     Ok(())
 }
 
-/// Tabulate k_pair(ū) of `pair` by the potential-energy method (MODEL.md §3,
+/// Tabulate k_pair(ū) of `pair` by the potential-energy method (docs/model.md §3,
 /// source 3): `options.positions` equally spaced positions ū ∈ [0, σ], N/m.
 /// The table is load-independent (one curve at 0 N·m).
 pub fn analytical_table(pair: &GearPair, options: &AnalyticalOptions) -> Result<StiffnessTable> {

@@ -1,4 +1,4 @@
-//! Tooth-pair mesh stiffness k_pair(ū) (MODEL.md §3).
+//! Tooth-pair mesh stiffness k_pair(ū) (docs/model.md §3).
 
 mod analytical;
 mod simplified;

@@ -1,10 +1,10 @@
-//! The thesis's simplified periodic stiffness variation (MODEL.md §3, source 1).
+//! The thesis's simplified periodic stiffness variation (docs/model.md §3, source 1).
 
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
 use crate::gear::GearPair;
 
-/// Piecewise-linear pair stiffness through the eight points of MODEL.md §3.
+/// Piecewise-linear pair stiffness through the eight points of docs/model.md §3.
 /// The mesh stiffness Σk_i is then a trapezoidal wave between k_L and k_H = r k_L
 /// whose mesh-cycle mean is exactly k̄.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,4 +1,4 @@
-//! Tabulated pair stiffness vs ū, optionally at several torques (MODEL.md §3, source 2).
+//! Tabulated pair stiffness vs ū, optionally at several torques (docs/model.md §3, source 2).
 
 use std::path::Path;
 

@@ -1,4 +1,4 @@
-//! Tooth surface undulation h(ζ) of each gear (MODEL.md §4).
+//! Tooth surface undulation h(ζ) of each gear (docs/model.md §4).
 //!
 //! Every tooth j of a gear carries a profile deviation h_j(ζ) (m, positive =
 //! material added) along the profile coordinate ζ (involute arc from the base
@@ -42,7 +42,7 @@ impl GearSide {
     }
 }
 
-/// The profile coordinate ζ along which an undulation is laid out (MODEL.md §4).
+/// The profile coordinate ζ along which an undulation is laid out (docs/model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Coordinate {
     /// Involute arc length from the base circle: s_p = u²/(2r_bp), s_g = (T1T2 − u)²/(2r_bg).
@@ -228,7 +228,7 @@ impl ToothSurface {
     }
 
     /// Deviation h (m, positive = material added) of `tooth` at contact u (m),
-    /// and its derivative dh/du (m/m) (MODEL.md §4). No allocation; O(1) for the
+    /// and its derivative dh/du (m/m) (docs/model.md §4). No allocation; O(1) for the
     /// sine kinds, a binary search for measured traces.
     ///
     /// # Panics

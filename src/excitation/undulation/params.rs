@@ -1,5 +1,5 @@
 //! Building a [`ToothSurface`] from the `undulation.<pinion|gear>.*`
-//! parameters (MODEL.md §4).
+//! parameters (docs/model.md §4).
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::gear::GearPair;
 
 impl ToothSurface {
-    /// Build from the `undulation.<side>.*` parameters (MODEL.md §4):
+    /// Build from the `undulation.<side>.*` parameters (docs/model.md §4):
     ///
     /// - `smooth`: H = 0.
     /// - `sinusoidal`: roll coordinate, κ = 2πN/p_b (N = `harmonic`), H =

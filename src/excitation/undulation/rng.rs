@@ -1,4 +1,4 @@
-//! The portable seeded generator behind the random undulations (MODEL.md §4,
+//! The portable seeded generator behind the random undulations (docs/model.md §4,
 //! `random_phase` and `random_height`).
 //!
 //! Reproducibility contract: a seed gives the same per-tooth phases and heights
@@ -125,7 +125,7 @@ pub fn ln(x: f64) -> f64 {
 /// e⁻³, the Knuth threshold for Poisson variates of mean 3.
 const EXP_MINUS_3: f64 = 0.049_787_068_367_863_944;
 
-/// Distribution of the per-tooth phases φ_j of `random_phase` (MODEL.md §4), rad.
+/// Distribution of the per-tooth phases φ_j of `random_phase` (docs/model.md §4), rad.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PhaseDistribution {
     /// Uniform on [0, 2π): φ = 2π U. Mean π.

@@ -1,4 +1,4 @@
-//! Measured per-tooth profile traces of kind `measured` (MODEL.md §4): a
+//! Measured per-tooth profile traces of kind `measured` (docs/model.md §4): a
 //! deviation h (m) at increasing profile coordinate ζ (m) for every tooth,
 //! linearly interpolated, end values held outside the trace.
 
