@@ -2,16 +2,9 @@
 //! item 2): ΔL against a reference without excitation, and the Floquet
 //! multiplier of both steady-state methods.
 
-use std::process::Command;
+mod common;
 
-fn stdout(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{out:?}");
-    String::from_utf8(out.stdout).unwrap()
-}
+use common::cli::stdout_of as stdout;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let mut a = args.to_vec();

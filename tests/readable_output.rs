@@ -2,16 +2,9 @@
 //! tooth counts, µm units, aligned rows, the SPL range named for what it is,
 //! load steps without a report said so, and the help listing `--bag`.
 
-use std::process::Command;
+mod common;
 
-fn stdout(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{out:?}");
-    String::from_utf8(out.stdout).unwrap()
-}
+use common::cli::stdout_of as stdout;
 
 /// Character column where `value` starts in the line starting with `label`.
 fn value_column(table: &str, label: &str, value: &str) -> usize {

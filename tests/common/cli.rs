@@ -24,6 +24,11 @@ pub fn succeeded(args: &[&str]) -> Output {
     out
 }
 
+/// The standard output of [`succeeded`], as text.
+pub fn stdout_of(args: &[&str]) -> String {
+    String::from_utf8(succeeded(args).stdout).unwrap()
+}
+
 /// Assert the bad-input contract and return the one stderr line.
 pub fn rejected(args: &[&str], mentions: &[&str]) -> String {
     let out = run(args);

@@ -24,78 +24,15 @@ import json
 import random
 import sys
 import time
-from dataclasses import dataclass
 
 from cyclonedds._clayer import ddspy_write
 from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
-from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import float64, int32, sequence, uint8, uint32, uint64
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 
-
-@dataclass
-class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: int32
-    nanosec: uint32
-
-
-@dataclass
-class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
-    stamp: Time
-    frame_id: str
-
-
-@dataclass
-class ShaftState(IdlStruct, typename="gearnoise_msgs::msg::dds_::ShaftState_"):
-    header: Header
-    speed_rpm: float64
-    torque_nm: float64
-
-
-@dataclass
-class JointState(IdlStruct, typename="sensor_msgs::msg::dds_::JointState_"):
-    header: Header
-    name: sequence[str]
-    position: sequence[float64]
-    velocity: sequence[float64]
-    effort: sequence[float64]
-
-
-@dataclass
-class SurfaceProfile(IdlStruct, typename="gearnoise_msgs::msg::dds_::SurfaceProfile_"):
-    header: Header
-    gear: uint8
-    kind: str
-    amplitude_um: float64
-    harmonic: uint32
-    wavenumber_per_m: float64
-    coordinate: str
-    phase_rad: float64
-    phase_distribution: str
-    seed: uint64
-    phases_rad: sequence[float64]
-    heights_um: sequence[float64]
-
-
-@dataclass
-class VibrationBlock(IdlStruct, typename="gearnoise_msgs::msg::dds_::VibrationBlock_"):
-    header: Header
-    sample_rate_hz: float64
-    mesh_phase: float64
-    speed_rpm: float64
-    torque_nm: float64
-    accel_px: sequence[float64]
-    accel_py: sequence[float64]
-    accel_gx: sequence[float64]
-    accel_gy: sequence[float64]
-    bearing_force_px: sequence[float64]
-    bearing_force_py: sequence[float64]
-    bearing_force_gx: sequence[float64]
-    bearing_force_gy: sequence[float64]
-    dte_um: sequence[float64]
+from gearnoise_idl import Header, JointState, ShaftState, SurfaceProfile, Time, VibrationBlock
 
 
 def header():

@@ -11,80 +11,14 @@ usage: cyclone_peer.py PUBLISH_S LISTEN_S SPEED_RPM TORQUE_NM
 import json
 import sys
 import time
-from dataclasses import dataclass
 
 from cyclonedds.core import Qos, Policy
 from cyclonedds.domain import DomainParticipant
-from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import float64, int32, sequence, uint32
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 
-
-@dataclass
-class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: int32
-    nanosec: uint32
-
-
-@dataclass
-class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
-    stamp: Time
-    frame_id: str
-
-
-@dataclass
-class ShaftState(IdlStruct, typename="gearnoise_msgs::msg::dds_::ShaftState_"):
-    header: Header
-    speed_rpm: float64
-    torque_nm: float64
-
-
-@dataclass
-class VibrationBlock(IdlStruct, typename="gearnoise_msgs::msg::dds_::VibrationBlock_"):
-    header: Header
-    sample_rate_hz: float64
-    mesh_phase: float64
-    speed_rpm: float64
-    torque_nm: float64
-    accel_px: sequence[float64]
-    accel_py: sequence[float64]
-    accel_gx: sequence[float64]
-    accel_gy: sequence[float64]
-    bearing_force_px: sequence[float64]
-    bearing_force_py: sequence[float64]
-    bearing_force_gx: sequence[float64]
-    bearing_force_gy: sequence[float64]
-    dte_um: sequence[float64]
-
-
-@dataclass
-class HarmonicLevel(IdlStruct, typename="gearnoise_msgs::msg::dds_::HarmonicLevel_"):
-    order: uint32
-    frequency_hz: float64
-    spl_px_db: float64
-    spl_py_db: float64
-    spl_min_db: float64
-    spl_max_db: float64
-    accel_px: float64
-    accel_py: float64
-    accel_gx: float64
-    accel_gy: float64
-    bearing_force_px: float64
-    bearing_force_py: float64
-    bearing_force_gx: float64
-    bearing_force_gy: float64
-
-
-@dataclass
-class HarmonicSpl(IdlStruct, typename="gearnoise_msgs::msg::dds_::HarmonicSpl_"):
-    header: Header
-    speed_rpm: float64
-    torque_nm: float64
-    mesh_frequency_hz: float64
-    revolutions: uint32
-    harmonics: sequence[HarmonicLevel]
+from gearnoise_idl import Header, HarmonicSpl, ShaftState, Time, VibrationBlock
 
 
 def main():
