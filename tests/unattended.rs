@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::bags::{edited_bag, with_edited_parameters};
+use common::bags::{edited_bag, with_edited_parameters, with_renamed_topics};
 use common::cli::run_within;
 use gearnoise::recording::BagReader;
 
@@ -527,4 +527,26 @@ fn recorded_parameters_survive_in_custom_data() {
         .map(|m| m.data)
         .collect();
     assert_ne!(preset, outputs[1]);
+}
+
+/// A bag channel whose topic is empty is refused with an error naming the
+/// input file and the channel (its type), not the output file replay writes.
+#[test]
+fn an_empty_channel_topic_is_reported_against_the_input() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bag = tmp.path().join("empty_topic.mcap");
+    with_renamed_topics(Path::new("bags/runup"), &bag, |t| {
+        if t == "/drive/shaft_state" {
+            String::new()
+        } else {
+            t.to_owned()
+        }
+    });
+    let out = tmp.path().join("out");
+    let err = refused_within(
+        &["replay", s(&bag), "-o", s(&out)],
+        30,
+        &["empty_topic.mcap", "ShaftState", "empty topic"],
+    );
+    assert!(!err.contains(s(&out)), "{err}");
 }

@@ -261,6 +261,17 @@ impl BagReader {
             let Some(s) = index.schemas.get(&c.schema_id) else {
                 return Err(at(format!("unknown schema id {}", c.schema_id)));
             };
+            if c.topic.is_empty() || s.name.is_empty() {
+                // The output writer refuses these too: name the input channel here.
+                return Err(Error::recording(
+                    path,
+                    Some(c.offset),
+                    format!(
+                        "channel {id} has an empty topic or type name (topic `{}`, type `{}`)",
+                        c.topic, s.name
+                    ),
+                ));
+            }
             if !ACCEPTED_SCHEMA_ENCODINGS.contains(&s.encoding.as_str()) {
                 return Err(Error::recording(
                     path,

@@ -432,3 +432,36 @@ fn copy_bag(
     }
     w.finish().unwrap();
 }
+
+/// A one-file copy of the bag at `src` at `dst` (an `.mcap` path) written with the mcap crate
+/// directly (the project's writer refuses an empty topic), each channel's topic passed through
+/// `topic`.
+pub fn with_renamed_topics(src: &Path, dst: &Path, topic: impl Fn(&str) -> String) {
+    let reader = BagReader::open(src).unwrap();
+    let sink = std::io::BufWriter::new(std::fs::File::create(dst).unwrap());
+    let mut w = mcap::WriteOptions::new()
+        .profile("ros2")
+        .create(sink)
+        .unwrap();
+    let mut ids = BTreeMap::new();
+    for t in reader.topics() {
+        let text = t.schema_text.as_bytes();
+        let schema = w.add_schema(&t.type_name, "ros2msg", text).unwrap();
+        let qos = BTreeMap::from([("offered_qos_profiles".to_string(), t.qos_profiles.clone())]);
+        let id = w
+            .add_channel(schema, &topic(&t.topic), "cdr", &qos)
+            .unwrap();
+        ids.insert(t.topic.clone(), id);
+    }
+    for (seq, m) in reader.messages().enumerate() {
+        let m = m.unwrap();
+        let header = mcap::records::MessageHeader {
+            channel_id: ids[&m.topic.topic],
+            sequence: seq as u32,
+            log_time: m.log_time,
+            publish_time: m.publish_time,
+        };
+        w.write_to_known_channel(&header, &m.data).unwrap();
+    }
+    w.finish().unwrap();
+}
