@@ -288,3 +288,37 @@ fn analyze_table_header_names_every_column_aligned() {
         );
     }
 }
+
+/// Zero torque gives zero pressure: every level is −inf dB in the table, the
+/// range cell reads as two ends (not `-inf--inf`), and the JSON levels are
+/// null as docs/analyze-json.md says.
+#[test]
+fn zero_torque_levels_are_minus_infinity_and_json_null() {
+    let out = gearnoise(&["analyze", "--set", "operating.torque_nm=0"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<u32>().is_ok())
+        })
+        .collect();
+    assert_eq!(rows.len(), 5, "{text}");
+    for row in rows {
+        assert!(!row.contains("--"), "{row}");
+        let cells: Vec<&str> = row.split_whitespace().collect();
+        assert_eq!(
+            cells[cells.len() - 5..],
+            ["-inf", "-inf", "-inf", "to", "-inf"],
+            "{row}"
+        );
+    }
+    let json = analyze_json(&["operating.torque_nm=0"]);
+    for h in json["harmonics"].as_array().unwrap() {
+        for k in ["x", "y", "min", "max"] {
+            assert!(h["spl_db"][k].is_null(), "{k}: {h}");
+        }
+    }
+}

@@ -99,7 +99,7 @@ fn spl_cells(h: &HarmonicRow) -> String {
             "{:>10.2} {:>10.2} {:>15}",
             l.x,
             l.y,
-            format!("{:.2}-{:.2}", l.min, l.max)
+            super::level_range(l.min, l.max)
         ),
         None => format!("{:>10} {:>10} {:>15}", "-", "-", "-"),
     }

@@ -181,6 +181,16 @@ const EXIT_BROKEN_PIPE: i32 = 128 + 13;
 /// print panics ("failed printing to stdout: Broken pipe"); exit quietly with
 /// the shell's SIGPIPE status instead, as Unix tools do. Every other panic
 /// keeps the default report.
+/// A range of levels, dB: `min-max`, or `min to max` when an end is −inf dB
+/// (zero pressure, docs/model.md §9), which a dash would make read as `--inf`.
+pub(crate) fn level_range(min: f64, max: f64) -> String {
+    if min.is_finite() && max.is_finite() {
+        format!("{min:.2}-{max:.2}")
+    } else {
+        format!("{min:.2} to {max:.2}")
+    }
+}
+
 fn exit_quietly_on_broken_pipe() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
