@@ -320,7 +320,13 @@ impl CompareReport {
             .flat_map(|s| s.harmonics.iter().map(|l| l.difference_db))
             .filter(|d| d.is_finite())
             .collect();
-        let nd = diffs.len().max(1) as f64;
+        // No finite difference (e.g. a prediction of zero pressure, −inf dB, at
+        // zero torque): the errors are undefined (NaN, JSON null), not 0 dB.
+        let nd = if diffs.is_empty() {
+            f64::NAN
+        } else {
+            diffs.len() as f64
+        };
         let pooled_m: Vec<f64> = (0..h).flat_map(|n| column(n, true)).collect();
         let pooled_p: Vec<f64> = (0..h).flat_map(|n| column(n, false)).collect();
         let overall = Overall {
