@@ -481,3 +481,48 @@ fn out_json_matches_json_and_the_grid_includes_stop() {
         (22, 1.0)
     );
 }
+
+/// A zero-torque point (zero pressure): `-inf` in the table, empty level
+/// cells in the CSV, `null` in the JSON (docs/sweep.md), and plots whose
+/// SVG has no NaN or infinite coordinate.
+#[test]
+fn zero_torque_points_read_as_documented_in_every_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("zero.csv");
+    let plots = dir.path().join("plots");
+    let over = ["--over", "operating.torque_nm=0:10:10"];
+    let table = ok(&[&over[..], &["--csv", csv.to_str().unwrap()]].concat());
+    let row = table
+        .lines()
+        .find(|l| l.trim_start().starts_with("0 "))
+        .unwrap();
+    assert_eq!(
+        row.split_whitespace().filter(|c| *c == "-inf").count(),
+        10,
+        "{row}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let zero: Vec<Vec<&str>> = text
+        .lines()
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|r| r[0] == "0")
+        .collect();
+    assert_eq!(zero.len(), 5, "{text}");
+    for r in &zero {
+        assert!(r[14..18].iter().all(|c| c.is_empty()), "{r:?}");
+    }
+    let doc = json(&over);
+    for h in doc["points"][0]["harmonics"].as_array().unwrap() {
+        assert!(
+            h["spl_db"]["x"].is_null() && h["spl_db"]["y"].is_null(),
+            "{h}"
+        );
+    }
+    assert!(l_px(&doc["points"][1], 0).is_finite());
+    ok(&[&over[..], &["--plots", plots.to_str().unwrap()]].concat());
+    for stem in ["l_px", "l_py"] {
+        let svg = std::fs::read_to_string(plots.join(format!("{stem}.svg"))).unwrap();
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{stem}");
+        check_svg(&plots.join(format!("{stem}.svg")));
+    }
+}
