@@ -22,6 +22,7 @@ pub mod plots;
 pub mod recording;
 pub mod reports;
 pub mod ros;
+pub mod run_report;
 pub mod session;
 pub mod snippet;
 pub mod validation;

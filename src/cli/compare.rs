@@ -211,6 +211,15 @@ fn options(
     Ok((options, recorded))
 }
 
+/// The report of the comparison `args` ask for (also `gearnoise report BAG -- ARGS`).
+pub(super) fn report_of(args: &CompareArgs) -> crate::Result<compare::CompareReport> {
+    let (input, replay) = resolve(args)?;
+    Ok(compare::compare(
+        &input,
+        &options(args, &input, replay.as_deref())?.0,
+    )?)
+}
+
 pub fn run(args: &CompareArgs) -> crate::Result<()> {
     let (input, replay) = resolve(args)?;
     let (options, recorded) = options(args, &input, replay.as_deref())?;

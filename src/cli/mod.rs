@@ -12,6 +12,7 @@ mod node;
 mod params;
 mod progress;
 mod replay;
+mod report;
 mod sweep;
 mod validate;
 
@@ -73,6 +74,8 @@ enum Command {
     Params(params::ParamsArgs),
     /// The model against the thesis's published numbers; exit status 1 when a row leaves its tolerance.
     Validate(validate::ValidateArgs),
+    /// One self-contained HTML page summarising a recorded run (docs/report.md).
+    Report(report::ReportArgs),
 }
 
 /// Exit code of `validate` when a row leaves its stated tolerance.
@@ -248,6 +251,7 @@ pub fn main() -> ExitCode {
         Command::Replay(args) => replay::replay(&args),
         Command::Recover(args) => replay::recover_bag(&args),
         Command::Reindex(args) => replay::reindex_bag(&args),
+        Command::Report(args) => report::run(&args),
         Command::Validate(_) => Ok(()), // handled above
     };
     match result {
