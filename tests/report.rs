@@ -443,3 +443,131 @@ fn missing_bags_bags_without_a_run_and_bad_compare_options_are_one_line_errors()
         &["--out"],
     );
 }
+
+/// A bag as a node with live comparison records it, written here: a speed ramp, harmonic
+/// reports, comparisons of known levels and diagnostics with hostile, oversized text.
+fn node_bag(dir: &Path) -> PathBuf {
+    use gearnoise::recording::{BagWriter, TopicSpec, WriterOptions};
+    use gearnoise::ros::{
+        ros2msg_schema, to_cdr_payload, DiagnosticArray, DiagnosticStatus, HarmonicComparison,
+        HarmonicLevel, HarmonicSpl, Header, KeyValue, RosMessage, ShaftState, Time,
+    };
+    const T0: u64 = common::bags::T0;
+    let bag = dir.join("node_bag");
+    let mut w = BagWriter::create(&bag, WriterOptions::default()).unwrap();
+    let mut topic = |name: &str, ty: gearnoise::ros::RosTypeName| {
+        w.add_topic(&TopicSpec {
+            topic: name.into(),
+            type_name: ty.ros2_name(),
+            schema_text: ros2msg_schema(&ty.ros2_name()).unwrap(),
+            qos_profiles: common::bags::QOS.into(),
+        })
+        .unwrap()
+    };
+    let shaft = topic("/drive/shaft_state", ShaftState::TYPE);
+    let spl = topic("/gearnoise/harmonics", HarmonicSpl::TYPE);
+    let cmp = topic("/gearnoise/harmonic_comparison", HarmonicComparison::TYPE);
+    let diag = topic("/diagnostics", DiagnosticArray::TYPE);
+    let header = |t: u64| Header::new(Time::from_nanos(t as i64), "gearbox");
+    for k in 0..=20u64 {
+        let t = T0 + k * 50_000_000;
+        let msg = ShaftState {
+            header: header(t),
+            speed_rpm: 2000.0 + 100.0 * k as f64,
+            torque_nm: 30.0,
+        };
+        w.write(shaft, t, t, &to_cdr_payload(&msg).unwrap())
+            .unwrap();
+    }
+    for j in 0..5u64 {
+        let t = T0 + (j + 1) * 200_000_000;
+        let speed_rpm = 2000.0 + 400.0 * j as f64;
+        let levels = HarmonicSpl {
+            header: header(t),
+            speed_rpm,
+            torque_nm: 30.0,
+            harmonics: (1..=3)
+                .map(|n| HarmonicLevel {
+                    order: n,
+                    spl_px_db: 100.0 + j as f64 + f64::from(n),
+                    spl_py_db: 90.0 + f64::from(n),
+                    ..HarmonicLevel::default()
+                })
+                .collect(),
+            ..HarmonicSpl::default()
+        };
+        w.write(spl, t, t, &to_cdr_payload(&levels).unwrap())
+            .unwrap();
+        let comparison = HarmonicComparison {
+            header: header(t),
+            speed_rpm,
+            torque_nm: 30.0,
+            order: vec![1, 2, 3],
+            measured_db: vec![151.0, 152.0, 153.0],
+            predicted_db: vec![150.0, 150.5, 154.0],
+            difference_db: vec![1.0, 1.5, -1.0],
+            ..HarmonicComparison::default()
+        };
+        w.write(cmp, t, t, &to_cdr_payload(&comparison).unwrap())
+            .unwrap();
+        let status = DiagnosticStatus {
+            level: DiagnosticStatus::WARN,
+            name: "gearnoise: <b>bold</b>".into(),
+            message: format!("<script>alert({j})</script>{}", "A".repeat(5000)),
+            hardware_id: String::new(),
+            values: (0..100)
+                .map(|i| KeyValue::new(format!("key{i}"), "<i>v</i>"))
+                .collect(),
+        };
+        let array = DiagnosticArray {
+            header: header(t),
+            status: vec![status],
+        };
+        w.write(diag, t, t, &to_cdr_payload(&array).unwrap())
+            .unwrap();
+    }
+    w.finish().unwrap();
+    bag
+}
+
+#[test]
+fn a_node_bag_shows_its_recorded_levels_comparison_and_bounded_diagnostics() {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = node_bag(dir.path());
+    let (html, page) = report(dir.path(), "node", &bag, &[]);
+    assert_self_contained(&html);
+    assert!(html.contains("levels recorded on <code>/gearnoise/harmonics</code>"));
+    // Harmonic 1 peaks at 105 dB in the last report, at 3600 rpm.
+    let levels = section(&html, "levels");
+    assert!(levels.contains("<td>105.00</td><td>3600</td>"), "{levels}");
+    // The recorded comparison: energy means of constant levels are those levels.
+    let comparison = section(&html, "comparison");
+    assert!(comparison.contains("/gearnoise/harmonic_comparison</code>: 5 windows"));
+    for row in [
+        "<td>151.00</td><td>150.00</td><td>1.00</td>",
+        "<td>152.00</td><td>150.50</td><td>1.50</td>",
+        "<td>153.00</td><td>154.00</td><td>-1.00</td>",
+    ] {
+        assert!(comparison.contains(row), "no {row}: {comparison}");
+    }
+    // Diagnostics: escaped, the message cut to a bounded quote, 12 of 100 values.
+    let diagnostics = section(&html, "diagnostics");
+    assert!(
+        diagnostics.contains("gearnoise: &lt;b&gt;bold&lt;/b&gt;"),
+        "{diagnostics}"
+    );
+    assert!(diagnostics.contains("&lt;script&gt;alert(4)&lt;/script&gt;"));
+    assert!(diagnostics.contains("0/5/0/0"), "{diagnostics}");
+    assert!(
+        !diagnostics.contains(&"A".repeat(300)),
+        "the message is not bounded"
+    );
+    assert!(diagnostics.contains("…(5025 bytes)"), "{diagnostics}");
+    assert!(diagnostics.contains("key11 = &lt;i&gt;v&lt;/i&gt;"));
+    assert!(
+        !diagnostics.contains("key12 ="),
+        "more than 12 values listed"
+    );
+    assert!(!html.contains("<b>bold") && !html.contains("<i>v"));
+    assert_loaded_cleanly(&page, &load(&page));
+}

@@ -13,6 +13,7 @@ pub mod charts;
 pub mod crossings;
 pub mod html;
 pub mod read;
+pub mod sections;
 
 use std::path::{Path, PathBuf};
 
