@@ -92,6 +92,9 @@ fn every_rust_type_mirrors_its_msg_file() {
         check_mirror(&float64_multi_array()),
         check_mirror(&multi_array_layout()),
         check_mirror(&multi_array_dimension()),
+        check_mirror(&gearnoise::ros::StringMsg {
+            data: "format_version: '1'".into(),
+        }),
         check_mirror(&parameter_event()),
         check_mirror(&parameter("node.max_speed_rpm", 2500.0)),
         check_mirror(&parameter_value(0.25)),

@@ -1,7 +1,7 @@
 //! The parameter set a session ran with, kept in its bag (metadata record
-//! `gearnoise/parameters`): it reads back to the same set, survives a crash and
-//! `recover`, and a damaged or foreign record is refused with the bag and the
-//! parameter named.
+//! `gearnoise/parameters`, and the `/gearnoise/parameters` topic): it reads
+//! back to the same set, survives a crash and `recover`, and a damaged or
+//! foreign record is refused with the bag and the parameter named.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -57,7 +57,11 @@ fn the_recorded_set_reads_back_exactly_from_the_summary_and_after_a_crash() {
     let tmp = tempfile::tempdir().unwrap();
     let recorded = unusual();
     let bag = tmp.path().join("bag");
-    write_bag(&bag, writer_options(&recorded, Some("/rig/gearnoise")), 30);
+    write_bag(
+        &bag,
+        writer_options(&recorded, Some("/rig/gearnoise")).unwrap(),
+        30,
+    );
     let mut p = ParamSet::nasa_glenn();
     assert!(apply_recorded_from(&mut p, &bag).unwrap());
     assert_eq!(p, recorded);
@@ -137,5 +141,56 @@ fn a_foreign_or_damaged_record_is_refused_naming_the_bag_and_the_parameter() {
         assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
         assert!(stderr.contains(needle), "{stderr}");
         assert!(!out.exists(), "{name}: a bag was started");
+    }
+}
+
+/// The `/gearnoise/parameters` copy alone (no metadata record, no
+/// custom_data) reads back to the same set and node; it opens the file, at
+/// the first message's log time. A text that is no YAML map of strings, or
+/// too long, is a one-line error naming the topic.
+#[test]
+fn the_parameters_topic_alone_reads_back_and_bad_text_is_refused() {
+    use gearnoise::ros::{to_cdr_payload, StringMsg};
+    use gearnoise::session::recorded_params::{parameters_message, parameters_record};
+    let tmp = tempfile::tempdir().unwrap();
+    let recorded = unusual();
+    let (_, record) = parameters_record(&recorded, Some("/rig/gearnoise"));
+    let (spec, payload) = parameters_message(&record).unwrap();
+    let with_message = |payload: Vec<u8>| WriterOptions {
+        opening_messages: vec![(spec.clone(), payload)],
+        ..WriterOptions::default()
+    };
+    let bag = tmp.path().join("topic_only");
+    write_bag(&bag, with_message(payload), 5);
+    let reader = BagReader::open(&bag).unwrap();
+    assert!(reader.metadata_record(PARAMETERS_RECORD).is_none());
+    assert!(reader.metadata().unwrap().custom_data.is_empty());
+    let first = reader.messages().next().unwrap().unwrap();
+    assert_eq!(
+        (first.topic.topic.as_str(), first.log_time),
+        ("/gearnoise/parameters", 0)
+    );
+    let mut p = ParamSet::nasa_glenn();
+    assert!(apply_recorded_from(&mut p, &bag).unwrap());
+    assert_eq!(p, recorded);
+    assert_eq!(recorded_node(&reader).as_deref(), Some("/rig/gearnoise"));
+    let long = format!("a: '{}'", "x".repeat(1 << 20));
+    let deep = format!("a: {}", "[".repeat(100_000));
+    for (name, text) in [
+        ("list", "[1, 2]"),
+        ("nested", "format_version: '1'\nnode: [a]"),
+        ("broken", "format_version: '1'\nx: {"),
+        ("long", long.as_str()),
+        ("deep", deep.as_str()),
+    ] {
+        let bag = tmp.path().join(name);
+        let payload = to_cdr_payload(&StringMsg { data: text.into() }).unwrap();
+        write_bag(&bag, with_message(payload), 2);
+        let mut p = ParamSet::nasa_glenn();
+        let err = apply_recorded_from(&mut p, &bag).unwrap_err().to_string();
+        assert!(err.contains("/gearnoise/parameters"), "{name}: {err}");
+        assert!(err.contains(name), "{name}: the bag is not named: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(err.len() < 400, "{name}: {err}");
     }
 }

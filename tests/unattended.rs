@@ -173,6 +173,21 @@ fn files_a_bag_names_are_read_only_when_allowed() {
             &[param, "--allow-recorded-files"],
         );
         assert!(!out.exists());
+        // The same with only the /gearnoise/parameters copy left (as after
+        // rosbags-convert): the check covers every copy.
+        let stripped = tmp.path().join(format!("{param}.stripped"));
+        edited_bag(
+            &bag,
+            &stripped,
+            |t| t.to_owned(),
+            |m| Some((m.log_time, m.data.clone())),
+        );
+        refused_within(
+            &["replay", s(&stripped), "-o", s(&out)],
+            30,
+            &[param, "--allow-recorded-files"],
+        );
+        assert!(!out.exists());
         assert!(!err.contains("root:"), "{err}");
         // Allowed, the file is read: its content is not a valid table, and the
         // error quotes at most a short escaped snippet of it.
@@ -291,7 +306,8 @@ fn deeply_nested_yaml_is_refused_before_parsing() {
 /// `recover` does not pass on a metadata record the data CRC no longer
 /// vouches for: one flipped byte in the recorded `inertia.pinion.mass_kg`
 /// (0.32 → 0.38) is dropped with the record, and said so; a replay of the
-/// recovered bag does not run on the damaged value.
+/// recovered bag does not run on the damaged value but on the
+/// `/gearnoise/parameters` message, whose chunk CRC vouches for it.
 #[test]
 fn recover_drops_metadata_records_a_failed_crc_leaves_unverified() {
     let tmp = tempfile::tempdir().unwrap();
@@ -321,7 +337,13 @@ fn recover_drops_metadata_records_a_failed_crc_leaves_unverified() {
     let o = run_within(&["replay", s(&rec), "-o", s(&replayed)], 30).unwrap();
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{out}");
-    assert!(out.contains("the bag holds none"), "{out}");
+    assert!(
+        out.contains("from its /gearnoise/parameters topic"),
+        "{out}"
+    );
+    let mut p = gearnoise::config::ParamSet::nasa_glenn();
+    assert!(gearnoise::session::recorded_params::apply_recorded_from(&mut p, &rec).unwrap());
+    assert_eq!(p.f64("inertia.pinion.mass_kg"), 0.32);
 }
 
 /// SIGINT and SIGTERM end a long `demo` (no DDS) with a finished bag: footer,
@@ -549,4 +571,95 @@ fn an_empty_channel_topic_is_reported_against_the_input() {
         &["empty_topic.mcap", "ShaftState", "empty topic"],
     );
     assert!(!err.contains(s(&out)), "{err}");
+}
+
+/// The vibration payloads of the bag at `bag`.
+fn vibration_payloads(bag: &Path) -> Vec<Vec<u8>> {
+    BagReader::open(bag)
+        .unwrap()
+        .messages()
+        .map(|m| m.unwrap())
+        .filter(|m| m.topic.topic == "/gearnoise/vibration")
+        .map(|m| m.data)
+        .collect()
+}
+
+/// A real `rosbags-convert` (0.11.9, mcap → mcap) drops the MCAP metadata
+/// records and custom_data, but keeps the `/gearnoise/parameters` message: a
+/// bag recorded on inertia.pinion.mass_kg = 0.5 replays after conversion on
+/// its own parameters, to the same vibration payloads as the original, and
+/// says it took them from the topic.
+#[test]
+fn recorded_parameters_survive_rosbags_convert() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bag = tmp.path().join("run");
+    let o = run_within(
+        &[
+            "demo",
+            "--seconds",
+            "0.3",
+            "--inputs-only",
+            "--set",
+            "inertia.pinion.mass_kg=0.5",
+            "--out",
+            s(&bag),
+        ],
+        60,
+    )
+    .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let converted = tmp.path().join("converted");
+    let o = std::process::Command::new(common::python::python())
+        .args([
+            "-m",
+            "rosbags.convert",
+            "--src",
+            s(&bag),
+            "--dst",
+            s(&converted),
+        ])
+        .args(["--dst-storage", "mcap"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // What the converter dropped and kept.
+    let reader = BagReader::open(&converted).unwrap();
+    let record = gearnoise::session::recorded_params::PARAMETERS_RECORD;
+    assert!(reader.metadata_record(record).is_none());
+    assert!(reader.metadata().unwrap().custom_data.is_empty());
+    let topic = gearnoise::session::recorded_params::PARAMETERS_TOPIC;
+    assert!(reader.topics().iter().any(|t| t.topic == topic));
+    let mut outputs = Vec::new();
+    for (input, source) in [
+        (&bag, "its MCAP metadata record"),
+        (&converted, "its /gearnoise/parameters topic"),
+    ] {
+        let out = tmp.path().join(format!("out_{}", outputs.len()));
+        let o = run_within(&["replay", s(input), "-o", s(&out)], 60).unwrap();
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(o.status.success(), "{text}");
+        assert!(
+            text.contains(&format!(
+                "parameters: as recorded in the bag, from {source}"
+            )),
+            "{text}"
+        );
+        outputs.push(vibration_payloads(&out));
+    }
+    assert!(!outputs[0].is_empty());
+    assert!(
+        outputs[0] == outputs[1],
+        "the converted bag replays differently"
+    );
+    // And on 0.5 kg, not the preset.
+    let out = tmp.path().join("preset");
+    let args = [
+        "replay",
+        s(&converted),
+        "-o",
+        s(&out),
+        "--no-recorded-parameters",
+    ];
+    assert!(run_within(&args, 60).unwrap().status.success());
+    assert!(vibration_payloads(&out) != outputs[1]);
 }

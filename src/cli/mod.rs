@@ -168,6 +168,7 @@ impl RecordedConfigArgs {
         // Which copy of the record was applied (the MCAP record or custom_data).
         let source = recorded
             .then(|| crate::session::recorded_params::recorded_record(reader))
+            .transpose()?
             .flatten()
             .map(|(_, source)| source);
         Ok((params, source))

@@ -8,7 +8,7 @@ use clap::Args;
 use crate::config::ParamSet;
 use crate::error::Error;
 use crate::reports::parameters::{parameters_markdown, parameters_yaml, parameters_yaml_titled};
-use crate::session::recorded_params::{apply_recorded_from, PARAMETERS_RECORD};
+use crate::session::recorded_params::{apply_recorded_from, PARAMETERS_RECORD, PARAMETERS_TOPIC};
 
 #[derive(Debug, Args)]
 pub struct ParamsArgs {
@@ -28,7 +28,10 @@ pub fn run(args: &ParamsArgs) -> crate::Result<()> {
             return Err(Error::recording(
                 bag,
                 None,
-                format!("holds no recorded parameters (no {PARAMETERS_RECORD} metadata record)"),
+                format!(
+                    "holds no recorded parameters (no {PARAMETERS_RECORD} metadata record, \
+                     custom_data or {PARAMETERS_TOPIC} topic)"
+                ),
             ));
         }
         let title = format!(

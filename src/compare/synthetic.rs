@@ -195,12 +195,14 @@ pub fn write_bag_recording(
     style: BagStyle,
     params: Option<&ParamSet>,
 ) -> Result<BagSummary> {
+    let (metadata_records, opening_messages) = params
+        .map(|p| crate::session::recorded_params::parameter_copies(p, None))
+        .transpose()?
+        .unwrap_or_default();
     let options = WriterOptions {
         compression_level: style.compression_level,
-        metadata_records: params
-            .map(|p| crate::session::recorded_params::parameters_record(p, None))
-            .into_iter()
-            .collect(),
+        metadata_records,
+        opening_messages,
         ..WriterOptions::default()
     };
     let mut w = BagWriter::create(dir, options)?;

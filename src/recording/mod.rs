@@ -10,7 +10,8 @@
 //! File format written by [`BagWriter`]:
 //! - MCAP profile `ros2`, one schema per type with encoding `ros2msg`, one channel per topic
 //!   with message encoding `cdr` and channel metadata `offered_qos_profiles`;
-//! - every file alike: the caller's [`WriterOptions::metadata_records`] first, then
+//! - every file alike: the caller's [`WriterOptions::metadata_records`] first (and its
+//!   [`WriterOptions::opening_messages`] just before the file's first message), then
 //!   zstd-compressed chunks (configurable; the first opens with the schemas and channels),
 //!   message indexes, a data-end record with the data-section CRC, and a summary (schemas,
 //!   channels, chunk indexes, statistics) with its CRC; a `rosbag2` metadata record
@@ -39,6 +40,7 @@ mod mmap;
 mod reader;
 mod recover;
 mod scan;
+mod sink;
 mod writer;
 
 pub use metadata::{BagMetadata, FileInfo, TopicMetadata, TopicWithCount};

@@ -2,7 +2,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
-use std::io::{BufWriter, Seek, SeekFrom, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -11,6 +11,8 @@ use std::time::Duration;
 use mcap::records::{MessageHeader, Metadata};
 
 use super::metadata::{BagMetadata, Span, TopicMetadata, TopicWithCount};
+pub(crate) use super::sink::payload_problem;
+use super::sink::SizedFile;
 use super::{
     MESSAGE_ENCODING, METADATA_FILE, PROFILE, QOS_KEY, ROSBAG2_METADATA_RECORD, ROS_DISTRO,
     ROS_DISTRO_KEY, SCHEMA_ENCODING, SERIALIZED_METADATA_KEY,
@@ -65,6 +67,12 @@ pub struct WriterOptions {
     /// MCAP metadata records (name, key → value) written at the start of every file, before
     /// any message, so that they survive a crash with the first chunk (default none).
     pub metadata_records: Vec<(String, BTreeMap<String, String>)>,
+    /// Messages (topic, CDR payload) written at the start of every file, just before its
+    /// first message and at that message's log time (as publish time too): the state of a
+    /// transient-local topic, such as the recorded parameter set, which tools that drop
+    /// metadata records keep (default none). Their topics are added by
+    /// [`BagWriter::create`].
+    pub opening_messages: Vec<(TopicSpec, Vec<u8>)>,
 }
 
 impl Default for WriterOptions {
@@ -78,6 +86,7 @@ impl Default for WriterOptions {
             flush_interval: Duration::from_secs(1),
             split: Split::default(),
             metadata_records: Vec::new(),
+            opening_messages: Vec::new(),
         }
     }
 }
@@ -105,43 +114,6 @@ pub struct BagSummary {
     pub files: Vec<PathBuf>,
     /// The metadata written to `metadata.yaml`.
     pub metadata: BagMetadata,
-}
-
-/// Why [`BagWriter::write`] refuses `payload`, `None` when it takes it: a payload must start
-/// with a 4-byte CDR encapsulation header.
-pub(crate) fn payload_problem(payload: &[u8]) -> Option<String> {
-    (payload.len() < 4 || payload[0] != 0).then(|| {
-        format!(
-            "payload must start with a 4-byte CDR encapsulation header (00 01 00 00), got {:02x?}",
-            &payload[..payload.len().min(4)]
-        )
-    })
-}
-
-/// A file that tracks how many bytes it holds (for splitting by size).
-struct SizedFile {
-    inner: BufWriter<File>,
-    pos: u64,
-    len: Arc<AtomicU64>,
-}
-
-impl Write for SizedFile {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let n = self.inner.write(buf)?;
-        self.pos += n as u64;
-        self.len.fetch_max(self.pos, Ordering::Relaxed);
-        Ok(n)
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
-    }
-}
-
-impl Seek for SizedFile {
-    fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
-        self.pos = self.inner.seek(to)?;
-        Ok(self.pos)
-    }
 }
 
 struct OpenFile {
@@ -177,6 +149,8 @@ pub struct BagWriter {
     closed: Vec<(String, Span)>,
     stats: WriterStats,
     finished: bool,
+    /// Topics of [`WriterOptions::opening_messages`], in order.
+    opening: Vec<TopicId>,
 }
 
 impl BagWriter {
@@ -214,8 +188,16 @@ impl BagWriter {
             closed: Vec::new(),
             stats: WriterStats::default(),
             finished: false,
+            opening: Vec::new(),
         };
         w.open_file()?;
+        for (spec, payload) in w.options.opening_messages.clone() {
+            if let Some(problem) = payload_problem(&payload) {
+                return Err(w.err(format!("topic `{}`: {problem}", spec.topic)));
+            }
+            let id = w.add_topic(&spec)?;
+            w.opening.push(id);
+        }
         Ok(w)
     }
 
@@ -294,6 +276,23 @@ impl BagWriter {
         if self.file.is_none() {
             self.open_file()?;
         }
+        if self.file.as_ref().is_some_and(|f| f.span.bounds.is_none()) {
+            for i in 0..self.opening.len() {
+                let payload = self.options.opening_messages[i].1.clone();
+                self.put(self.opening[i], log_time, log_time, &payload)?;
+            }
+        }
+        self.put(topic, log_time, publish_time, payload)
+    }
+
+    /// Writes one checked message into the open file.
+    fn put(
+        &mut self,
+        topic: TopicId,
+        log_time: u64,
+        publish_time: u64,
+        payload: &[u8],
+    ) -> Result<()> {
         // A chunk never spans more than the flush interval of log time, gaps included.
         let interval = self.flush_interval_ns();
         if self

@@ -90,6 +90,8 @@ pub const FLOAT64_MULTI_ARRAY: RosTypeName = RosTypeName::new("std_msgs", "Float
 pub const MULTI_ARRAY_LAYOUT: RosTypeName = RosTypeName::new("std_msgs", "MultiArrayLayout");
 /// `std_msgs/msg/MultiArrayDimension`.
 pub const MULTI_ARRAY_DIMENSION: RosTypeName = RosTypeName::new("std_msgs", "MultiArrayDimension");
+/// `std_msgs/msg/String`.
+pub const STRING: RosTypeName = RosTypeName::new("std_msgs", "String");
 
 /// The messages of `gearnoise_msgs`, in the order of its CMakeLists.txt.
 pub const GEARNOISE_TYPES: [RosTypeName; 6] = [
@@ -101,7 +103,7 @@ pub const GEARNOISE_TYPES: [RosTypeName; 6] = [
     HARMONIC_COMPARISON,
 ];
 /// The standard types mirrored here (their definitions are in `msgs/standard/`).
-pub const STANDARD_TYPES: [RosTypeName; 18] = [
+pub const STANDARD_TYPES: [RosTypeName; 19] = [
     TIME,
     HEADER,
     JOINT_STATE,
@@ -117,6 +119,7 @@ pub const STANDARD_TYPES: [RosTypeName; 18] = [
     FLOAT64_MULTI_ARRAY,
     MULTI_ARRAY_LAYOUT,
     MULTI_ARRAY_DIMENSION,
+    STRING,
     super::parameter_event::PARAMETER_EVENT,
     super::parameter_event::PARAMETER,
     super::parameter_event::PARAMETER_VALUE,
@@ -161,6 +164,7 @@ ros_message! {
     Float64MultiArray => FLOAT64_MULTI_ARRAY,
     MultiArrayLayout => MULTI_ARRAY_LAYOUT,
     MultiArrayDimension => MULTI_ARRAY_DIMENSION,
+    StringMsg => STRING,
 }
 
 /// `builtin_interfaces/Time`: seconds and nanoseconds (of the ROS clock,
@@ -579,4 +583,12 @@ pub struct Float64MultiArray {
     pub layout: MultiArrayLayout,
     /// The numbers.
     pub data: Vec<f64>,
+}
+
+/// `std_msgs/String`: one string (the recorded parameter set's YAML, on
+/// `/gearnoise/parameters`).
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct StringMsg {
+    /// The text.
+    pub data: String,
 }

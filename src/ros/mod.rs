@@ -26,7 +26,7 @@ pub use messages::{
     Accel, AccelStamped, Clock, DiagnosticArray, DiagnosticStatus, Float64MultiArray,
     HarmonicComparison, HarmonicLevel, HarmonicSpl, Header, Imu, JointState, KeyValue,
     MultiArrayDimension, MultiArrayLayout, Quaternion, RosMessage, RosTypeName, ShaftState,
-    SurfaceProfile, Time, Vector3, VibrationBlock,
+    StringMsg, SurfaceProfile, Time, Vector3, VibrationBlock,
 };
 pub use msg_schema::{parse_msg, ros2msg_schema, MsgSet, MsgSpec};
 pub use parameter_event::{Parameter, ParameterEvent, ParameterValue};

@@ -35,7 +35,7 @@ macro_rules! embed {
 }
 
 /// The definitions embedded in the crate: (package, type, `.msg` text).
-pub const EMBEDDED: [(&str, &str, &str); 24] = [
+pub const EMBEDDED: [(&str, &str, &str); 25] = [
     embed!("gearnoise_msgs", "ShaftState", "msg/ShaftState.msg"),
     embed!("gearnoise_msgs", "SurfaceProfile", "msg/SurfaceProfile.msg"),
     embed!("gearnoise_msgs", "VibrationBlock", "msg/VibrationBlock.msg"),
@@ -105,6 +105,7 @@ pub const EMBEDDED: [(&str, &str, &str); 24] = [
         "MultiArrayDimension",
         "standard/std_msgs/MultiArrayDimension.msg"
     ),
+    embed!("std_msgs", "String", "standard/std_msgs/String.msg"),
     embed!(
         "rcl_interfaces",
         "ParameterEvent",

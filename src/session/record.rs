@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Duration;
 
-use super::recorded_params::parameters_record;
+use super::recorded_params::parameter_copies;
 use super::topics::{self, TopicNames, TopicQos};
 use super::{Emitted, Input, Output, Received};
 use crate::config::ParamSet;
@@ -33,20 +33,22 @@ pub struct SessionRecorder {
 }
 
 /// The writer options the `record.*` parameters describe, with the whole
-/// parameter set (and the live node's name) as a metadata record
-/// ([`super::recorded_params`]).
-pub fn writer_options(params: &ParamSet, node: Option<&str>) -> WriterOptions {
+/// parameter set (and the live node's name) as a metadata record and an
+/// opening `/gearnoise/parameters` message ([`super::recorded_params`]).
+pub fn writer_options(params: &ParamSet, node: Option<&str>) -> Result<WriterOptions> {
     let positive = |name: &str| Some(params.f64(name)).filter(|v| *v > 0.0);
-    WriterOptions {
+    let (metadata_records, opening_messages) = parameter_copies(params, node)?;
+    Ok(WriterOptions {
         compress: params.word("record.compression") == "zstd",
         flush_interval: Duration::from_secs_f64(params.f64("record.flush_interval_s")),
         split: Split {
             max_bytes: positive("record.split_size_mb").map(|mb| (mb * 1e6) as u64),
             max_duration: positive("record.split_duration_s").map(Duration::from_secs_f64),
         },
-        metadata_records: vec![parameters_record(params, node)],
+        metadata_records,
+        opening_messages,
         ..WriterOptions::default()
-    }
+    })
 }
 
 /// The bag topic `topic` of type `type_name` (`pkg/msg/Type`) with its schema.
@@ -78,7 +80,7 @@ impl SessionRecorder {
         names: &TopicNames,
         node: Option<&str>,
     ) -> Result<Self> {
-        let mut writer = BagWriter::create(dir, writer_options(params, node))?;
+        let mut writer = BagWriter::create(dir, writer_options(params, node)?)?;
         let mut add = |s: Result<TopicSpec>| s.and_then(|s| writer.add_topic(&s));
         let shaft_state = add(spec::<ShaftState>(
             &names.shaft_state,

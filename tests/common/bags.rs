@@ -374,7 +374,8 @@ pub fn edited_bag(
 }
 
 /// A copy of the bag at `src` at `dst` with its recorded parameters (the
-/// `gearnoise/parameters` metadata record) passed through `edit`.
+/// `gearnoise/parameters` metadata record, and its `/gearnoise/parameters`
+/// message) passed through `edit`.
 pub fn with_edited_parameters(
     src: &Path,
     dst: &Path,
@@ -387,6 +388,8 @@ pub fn with_edited_parameters(
         .cloned()
         .unwrap_or_default();
     edit(&mut record);
+    // The /gearnoise/parameters copy says the same.
+    let (_, message) = gearnoise::session::recorded_params::parameters_message(&record).unwrap();
     let options = WriterOptions {
         metadata_records: vec![(RECORD.to_string(), record)],
         ..WriterOptions::default()
@@ -396,7 +399,10 @@ pub fn with_edited_parameters(
         dst,
         options,
         |t| t.to_owned(),
-        |m| Some((m.log_time, m.data.clone())),
+        |m| match m.topic.topic == gearnoise::session::recorded_params::PARAMETERS_TOPIC {
+            true => Some((m.log_time, message.clone())),
+            false => Some((m.log_time, m.data.clone())),
+        },
     );
 }
 

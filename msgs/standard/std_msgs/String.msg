@@ -1,0 +1,2 @@
+# A string (e.g. YAML text).
+string data
