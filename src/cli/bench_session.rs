@@ -36,6 +36,7 @@ pub fn bench_session(params: &ParamSet, seconds: f64) -> crate::Result<()> {
         session.advance_to(t, |e| match e.output {
             Output::Vibration(_) => blocks += 1,
             Output::Harmonics(_) => reports += 1,
+            Output::Comparison(_) => {}
         });
         worst = worst.max(start.elapsed().as_secs_f64());
     }

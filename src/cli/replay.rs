@@ -53,6 +53,19 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
         report.harmonics
     );
     println!("parameters: {}", parameter_sources(&args.config, recorded));
+    let wanted = params.word("compare.measured_topic");
+    match (&report.measured_topic, wanted.is_empty()) {
+        (Some(topic), _) => println!(
+            "live comparison: {} comparisons of {topic}",
+            report.comparisons
+        ),
+        (None, false) => println!(
+            "live comparison: no topic {wanted} of type {} in the bag, nothing compared \
+             (--set compare.measured_topic=NAME names the recorded one)",
+            params.word("compare.measured_type")
+        ),
+        (None, true) => {}
+    }
     for (field, n) in &report.rejected {
         println!("rejected {field}: {n}");
     }

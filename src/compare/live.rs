@@ -2,7 +2,8 @@
 //! the predicted vibration blocks, it order-tracks both over the same number
 //! of whole revolutions, each sample placed on the mesh phase the prediction
 //! carries (the block's `mesh_phase` advanced at its speed), and yields a
-//! [`HarmonicComparison`]. Pure: no clock, no DDS.
+//! [`HarmonicComparison`]. Pure: no clock, no DDS; the session
+//! ([`crate::session`]) feeds it, live and in replay alike.
 
 use std::collections::VecDeque;
 
@@ -36,6 +37,8 @@ pub struct LiveComparison {
     measured: OrderTracker<1>,
     predicted: OrderTracker<1>,
     frame_id: String,
+    /// Most measured samples kept waiting for the prediction (oldest dropped).
+    max_pending: usize,
 }
 
 impl LiveComparison {
@@ -61,7 +64,16 @@ impl LiveComparison {
             measured: OrderTracker::new(revolutions, teeth),
             predicted: OrderTracker::new(revolutions, teeth),
             frame_id: String::new(),
+            max_pending: usize::MAX,
         }
+    }
+
+    /// Keeps at most `max` measured samples waiting for a predicted block to cover
+    /// them (the oldest are dropped), so that a prediction that stopped cannot make
+    /// them pile up.
+    pub fn with_pending_limit(mut self, max: usize) -> Self {
+        self.max_pending = max.max(1);
+        self
     }
 
     /// Sets the `frame_id` of the messages yielded.
@@ -108,6 +120,8 @@ impl LiveComparison {
                 .push_back((t0 + k as f64 / fs - self.delay_s, v));
         }
         self.drain_pending();
+        let excess = self.pending.len().saturating_sub(self.max_pending);
+        self.pending.drain(..excess);
     }
 
     fn drain_pending(&mut self) {
@@ -117,7 +131,9 @@ impl LiveComparison {
                 return;
             }
             self.pending.pop_front();
-            if let Some(r) = self.refs.iter().rev().find(|r| r.start_s <= t) {
+            // Only samples inside a predicted block: none across a gap of the prediction.
+            let covering = self.refs.iter().rev().find(|r| r.start_s <= t);
+            if let Some(r) = covering.filter(|r| t < r.end_s) {
                 self.measured.push(PhaseSample {
                     phase: r.phase + (t - r.start_s) * r.rate,
                     time: t,

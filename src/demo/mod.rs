@@ -89,6 +89,8 @@ pub fn run_demo_until(
                     (h.header.stamp.as_nanos() as u64).saturating_sub(DEMO_EPOCH_NS) as f64 * 1e-9;
                 out.reports.push((rig.step_at(t), h.clone()));
             }
+            // The demo feeds no measured stream.
+            Output::Comparison(_) => {}
         }
         on_output(e);
     })?;

@@ -13,7 +13,12 @@
 //! - so the outputs depend only on the sequence of (receive time, message)
 //!   pairs, which a recording keeps as (log time, payload). A caller must offer
 //!   every input received up to `now` before calling [`Session::advance_to`]`(now)`.
+//!
+//! With `compare.measured_topic` the measured accelerometer messages are inputs
+//! too ([`Input::Measured`], applied by the same rule) and each HarmonicSpl is
+//! followed by a [`Output::Comparison`] ([`compare`]).
 
+pub mod compare;
 pub mod parameter_events;
 pub mod record;
 pub mod recorded_params;
@@ -22,6 +27,7 @@ pub mod topics;
 
 use std::collections::{BTreeMap, VecDeque};
 
+use self::compare::{CompareConfig, Measured, MeasuredStats, SessionComparison};
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
 use crate::pipeline::{
@@ -29,8 +35,8 @@ use crate::pipeline::{
 };
 use crate::ros::convert::{harmonic_spl, surface_from_profile, vibration_block};
 use crate::ros::{
-    from_cdr_payload, HarmonicSpl, JointState, ParameterEvent, RosMessage, ShaftState,
-    SurfaceProfile, Time, VibrationBlock,
+    from_cdr_payload, HarmonicComparison, HarmonicSpl, JointState, ParameterEvent, RosMessage,
+    ShaftState, SurfaceProfile, Time, VibrationBlock,
 };
 use crate::snippet::{snippet, MAX_NAME_BYTES, MAX_QUOTE_BYTES};
 
@@ -110,6 +116,8 @@ pub enum Input {
     Profile(SurfaceProfile),
     /// Parameter changes (the live input limits) of the session's node.
     Parameters(ParameterEvent),
+    /// A message of the live comparison's measured stream (`compare.measured_topic`).
+    Measured(Measured),
 }
 
 /// The message types the session takes as inputs.
@@ -156,16 +164,18 @@ impl Input {
             Input::Joint(_) => "joint_states",
             Input::Profile(_) => "surface_profile",
             Input::Parameters(_) => "parameter_events",
+            Input::Measured(_) => "measured",
         }
     }
 
-    /// The stamp of the message's header.
+    /// The stamp of the message's header (a headerless measured message: 0).
     pub fn stamp(&self) -> Time {
         match self {
             Input::Shaft(m) => m.header.stamp,
             Input::Joint(m) => m.header.stamp,
             Input::Profile(m) => m.header.stamp,
             Input::Parameters(m) => m.stamp,
+            Input::Measured(m) => m.stamp.unwrap_or_default(),
         }
     }
 }
@@ -183,6 +193,8 @@ pub struct Received {
 pub enum Output {
     Vibration(VibrationBlock),
     Harmonics(HarmonicSpl),
+    /// The live comparison, right after the HarmonicSpl it goes with (same header).
+    Comparison(HarmonicComparison),
 }
 
 /// An output with the node-clock instant it became due (the end of its block), ns.
@@ -220,6 +232,8 @@ pub struct Health {
     pub rejected: BTreeMap<String, u64>,
     /// Model time of the next block start, ns (None before the first input).
     pub model_time_ns: Option<u64>,
+    /// The measured stream's counters (None without a live comparison).
+    pub measured: Option<MeasuredStats>,
 }
 
 /// The session: a pipeline, its queue of received inputs and the output schedule.
@@ -238,6 +252,8 @@ pub struct Session {
     health: Health,
     /// The node whose parameter events apply (fully qualified; None: none do).
     node_name: Option<String>,
+    /// The live comparison (with `compare.measured_topic`).
+    compare: Option<SessionComparison>,
 }
 
 /// ns → s since `epoch`.
@@ -262,6 +278,8 @@ impl Session {
     pub fn new(params: &ParamSet) -> Result<Self> {
         let settings = SessionSettings::from_params(params)?;
         let pipeline = Pipeline::new(params, settings.pipeline.clone())?;
+        let compare =
+            CompareConfig::from_params(params)?.map(|c| SessionComparison::new(c, params));
         Ok(Session {
             params: params.clone(),
             settings,
@@ -277,6 +295,7 @@ impl Session {
                 ..Health::default()
             },
             node_name: None,
+            compare,
         })
     }
 
@@ -394,6 +413,7 @@ impl Session {
             .epoch_ns
             .filter(|_| self.started)
             .map(|e| abs_ns(self.pipeline.time(), e));
+        h.measured = self.compare.as_ref().map(|c| c.stats().clone());
         h
     }
 
@@ -401,6 +421,9 @@ impl Session {
         let epoch = self.epoch_ns.expect("started sessions have an epoch");
         match self.pipeline.step_block() {
             BlockOutcome::Block(b) => {
+                if let Some(c) = self.compare.as_mut() {
+                    c.predicted(&b);
+                }
                 self.health.blocks += 1;
                 self.health.stale = false;
                 self.health.input_age_s =
@@ -422,10 +445,20 @@ impl Session {
             if let Some(r) = self.pipeline.harmonics() {
                 let mut msg = harmonic_spl(&r);
                 msg.header.stamp = Time::from_nanos(abs_ns(r.time, epoch) as i64);
+                let compared = self
+                    .compare
+                    .as_mut()
+                    .and_then(|c| c.comparison(&msg.header));
                 sink(Emitted {
                     at_ns: end_ns,
                     output: Output::Harmonics(msg),
                 });
+                if let Some(c) = compared {
+                    sink(Emitted {
+                        at_ns: end_ns,
+                        output: Output::Comparison(c),
+                    });
+                }
             }
         }
     }
@@ -473,6 +506,14 @@ impl Session {
     }
 
     fn try_apply(&mut self, r: &Received) -> std::result::Result<(), (String, String)> {
+        if let Input::Measured(m) = &r.input {
+            // Judged (and counted) by the comparison; without one, not an input.
+            let epoch = self.epoch_ns.filter(|_| self.started);
+            if let Some(c) = self.compare.as_mut() {
+                c.measured(m, r.receive_ns, epoch);
+            }
+            return Ok(());
+        }
         let stamp = r.input.stamp().as_nanos();
         let skew = (stamp as i128 - r.receive_ns as i128) as f64 * 1e-9;
         // A profile's stamp says from when it applies: a transient-local late joiner gets
@@ -501,6 +542,7 @@ impl Session {
                 return Ok(());
             }
             Input::Parameters(event) => return self.apply_parameter_event(event),
+            Input::Measured(_) => return Ok(()),
             Input::Shaft(m) => (m.speed_rpm, m.torque_nm, ("speed_rpm", "torque_nm")),
             Input::Joint(m) => {
                 let Some(i) = m.name.iter().position(|n| *n == self.settings.joint_name) else {

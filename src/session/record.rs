@@ -143,19 +143,6 @@ impl SessionRecorder {
         Ok(())
     }
 
-    /// Record a measured message (its CDR payload) received at `receive_ns`,
-    /// stamped `stamp` (publish time = the receive time for a headerless type;
-    /// after [`Self::add_measured`]).
-    pub fn measured(&mut self, payload: &[u8], receive_ns: u64, stamp: Option<Time>) -> Result<()> {
-        match self.measured {
-            Some(id) => {
-                let publish = stamp.map_or(receive_ns, stamp_ns);
-                self.writer.write(id, receive_ns, publish, payload)
-            }
-            None => Ok(()),
-        }
-    }
-
     /// Adds `/clock` (`topic`), the node's time source under `use_sim_time`.
     pub fn add_clock(&mut self, topic: &str) -> Result<()> {
         self.clock = Some(
@@ -174,14 +161,6 @@ impl SessionRecorder {
         }
     }
 
-    /// Record a comparison published at `log_ns` (after [`Self::add_comparison`]).
-    pub fn comparison(&mut self, c: &HarmonicComparison, log_ns: u64) -> Result<()> {
-        match self.comparison {
-            Some(id) => self.put(id, log_ns, c.header.stamp, c),
-            None => Ok(()),
-        }
-    }
-
     fn put<T: serde::Serialize>(
         &mut self,
         topic: TopicId,
@@ -194,7 +173,9 @@ impl SessionRecorder {
         self.writer.write(topic, log_ns, stamp_ns(stamp), &payload)
     }
 
-    /// Record a received input (log time = receive time).
+    /// Record a received input (log time = receive time). A measured message goes
+    /// on the topic of [`Self::add_measured`] as received (publish time = its
+    /// `header.stamp`, or the receive time without a header); without one, nowhere.
     pub fn input(&mut self, r: &Received) -> Result<()> {
         let stamp = r.input.stamp();
         match &r.input {
@@ -202,14 +183,26 @@ impl SessionRecorder {
             Input::Joint(m) => self.put(self.joint_states, r.receive_ns, stamp, m),
             Input::Profile(m) => self.put(self.surface_profile, r.receive_ns, stamp, m),
             Input::Parameters(m) => self.put(self.parameter_events, r.receive_ns, stamp, m),
+            Input::Measured(m) => match self.measured {
+                Some(id) => {
+                    let publish = m.stamp.map_or(r.receive_ns, stamp_ns);
+                    self.writer.write(id, r.receive_ns, publish, &m.payload)
+                }
+                None => Ok(()),
+            },
         }
     }
 
-    /// Record an output published at `log_ns`.
+    /// Record an output published at `log_ns` (a comparison after
+    /// [`Self::add_comparison`]; without it, nowhere).
     pub fn output(&mut self, e: &Emitted, log_ns: u64) -> Result<()> {
         match &e.output {
             Output::Vibration(m) => self.put(self.vibration, log_ns, m.header.stamp, m),
             Output::Harmonics(m) => self.put(self.harmonics, log_ns, m.header.stamp, m),
+            Output::Comparison(m) => match self.comparison {
+                Some(id) => self.put(id, log_ns, m.header.stamp, m),
+                None => Ok(()),
+            },
         }
     }
 

@@ -4,20 +4,24 @@
 //! The inputs are offered exactly as the live node offered them: each input
 //! with log time L is queued after the session has been advanced to L − 1 ns,
 //! so every block sees the same inputs it saw live (see the scheduling rule in
-//! [`super`]), and the outputs are the same bits.
+//! [`super`]), and the outputs are the same bits. With a live comparison
+//! (`compare.measured_topic`), the measured topic's messages are inputs too and
+//! the comparisons outputs: the same bits as `/gearnoise/harmonic_comparison` live.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use super::compare::{CompareConfig, Measured};
 use super::record::SessionRecorder;
 use super::recorded_params::recorded_node;
 use super::topics::TopicNames;
-use super::{Emitted, InputKind, Received, Session};
+use super::{Emitted, Input, InputKind, Received, Session};
+use crate::compare::signal::log_time_ns;
 use crate::config::ParamSet;
 use crate::dynamics::simulator::BuildClock;
 use crate::error::{Error, Result};
 use crate::recording::{BagReader, BagSummary, ReadOptions};
-use crate::ros::{JointState, MsgSet, RosMessage, ShaftState};
+use crate::ros::{JointState, MsgSet, RosMessage, ShaftState, Time};
 
 /// What a replay did.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,6 +31,11 @@ pub struct ReplayReport {
     /// Vibration blocks and harmonic reports produced.
     pub blocks: u64,
     pub harmonics: u64,
+    /// Live comparisons produced (with `compare.measured_topic`).
+    pub comparisons: u64,
+    /// The measured topic replayed (None without a comparison, or when the bag
+    /// has no topic of that name and type).
+    pub measured_topic: Option<String>,
     /// Rejected inputs per `kind.field`.
     pub rejected: BTreeMap<String, u64>,
     /// Log-time span of the inputs, s.
@@ -55,10 +64,34 @@ fn names_of(reader: &BagReader) -> TopicNames {
     names
 }
 
+/// The bag topic of the session's measured stream: `compare.measured_topic`
+/// (a relative name resolved in the namespace of the recorded `node`) of type
+/// `compare.measured_type`; None without a comparison or such a topic.
+fn measured_topic_of(
+    reader: &BagReader,
+    compare: Option<&CompareConfig>,
+    node: Option<&str>,
+) -> Option<String> {
+    let c = compare?;
+    let name = if c.topic.starts_with('/') {
+        c.topic.clone()
+    } else {
+        let ns = node
+            .and_then(|n| n.rsplit_once('/'))
+            .map_or("", |(ns, _)| ns);
+        format!("{ns}/{}", c.topic.strip_prefix("~/").unwrap_or(&c.topic))
+    };
+    reader
+        .topics()
+        .iter()
+        .any(|t| t.topic == name && t.type_name == c.type_name)
+        .then_some(name)
+}
+
 /// Refuse a bag the session cannot replay: without drive input (ShaftState
 /// or JointState messages), or whose input topics carry a schema that does
 /// not encode like gearnoise's (the payloads would be misread).
-fn check_inputs(reader: &BagReader, input: &Path) -> Result<()> {
+fn check_inputs(reader: &BagReader, input: &Path, measured: Option<&str>) -> Result<()> {
     let fail = |reason: String| Err(Error::recording(input, None, reason));
     let drive = reader.topics().iter().any(|t| {
         matches!(
@@ -75,7 +108,9 @@ fn check_inputs(reader: &BagReader, input: &Path) -> Result<()> {
     }
     let ours = MsgSet::embedded().map_err(|e| Error::recording(input, None, e.to_string()))?;
     for t in reader.topics() {
-        if InputKind::of_type(&t.type_name).is_none() || t.message_count == 0 {
+        let is_input =
+            InputKind::of_type(&t.type_name).is_some() || measured == Some(t.topic.as_str());
+        if !is_input || t.message_count == 0 {
             continue;
         }
         if t.schema_encoding != "ros2msg" {
@@ -172,22 +207,33 @@ pub fn replay_timed(
     progress: impl FnMut(u64, u64),
 ) -> Result<ReplayReport> {
     let names = names_of(reader);
-    check_inputs(reader, input)?;
+    let node = recorded_node(reader);
+    let compare = CompareConfig::from_params(params)?;
+    let measured = measured_topic_of(reader, compare.as_ref(), node.as_deref());
+    check_inputs(reader, input, measured.as_deref())?;
     let mut session = Session::new(params)?;
     if let Some(clock) = clock {
         session.time_builds_with(clock);
     }
     // The recorded node's parameter changes apply as they did live.
-    let node = recorded_node(reader);
     session.set_node_name(node.clone());
     let mut recorder = out
-        .map(|dir| SessionRecorder::create(dir, params, &names, node.as_deref()))
+        .map(|dir| {
+            let mut rec = SessionRecorder::create(dir, params, &names, node.as_deref())?;
+            if let Some(c) = &compare {
+                rec.add_comparison(&names.comparison)?;
+                let topic = measured.as_deref().unwrap_or(&c.topic);
+                rec.add_measured(topic, &c.type_name)?;
+            }
+            Ok::<_, Error>(rec)
+        })
         .transpose()?;
     // A replay that fails leaves no output bag behind (it would look
     // finished): the one it created is removed again.
     let outcome = run_inputs(
         reader,
         input,
+        measured.as_deref(),
         &mut session,
         recorder.as_mut(),
         on_output,
@@ -213,6 +259,8 @@ pub fn replay_timed(
         inputs: run.inputs,
         blocks: run.blocks,
         harmonics: run.harmonics,
+        comparisons: run.comparisons,
+        measured_topic: measured,
         rejected: session.health().rejected,
         seconds: run.span.map_or(0.0, |(a, b)| (b - a) as f64 * 1e-9),
         builds: session.propagator_builds(),
@@ -225,14 +273,17 @@ struct Run {
     inputs: BTreeMap<String, u64>,
     blocks: u64,
     harmonics: u64,
+    comparisons: u64,
     span: Option<(u64, u64)>,
 }
 
-/// Every input message of `reader` through `session` (and into `recorder`),
-/// in log-time order, then the blocks up to the recording's last message.
+/// Every input message of `reader` (those of the `measured` topic too) through
+/// `session` (and into `recorder`), in log-time order, then the blocks up to the
+/// recording's last message.
 fn run_inputs(
     reader: &BagReader,
     input: &Path,
+    measured: Option<&str>,
     session: &mut Session,
     recorder: Option<&mut SessionRecorder>,
     mut on_output: impl FnMut(&Emitted),
@@ -240,7 +291,7 @@ fn run_inputs(
 ) -> Result<Run> {
     let total = reader.message_count();
     let mut inputs: BTreeMap<String, u64> = BTreeMap::new();
-    let (mut blocks, mut harmonics) = (0, 0);
+    let (mut blocks, mut harmonics, mut comparisons) = (0, 0, 0);
     let messages = reader.messages().enumerate().filter_map(|(done, msg)| {
         // (The bar redraws at most ten times a second.)
         if done % 64 == 0 {
@@ -250,6 +301,19 @@ fn run_inputs(
             Ok(m) => m,
             Err(e) => return Some(Err(e)),
         };
+        if measured == Some(msg.topic.topic.as_str()) {
+            *inputs.entry(msg.topic.topic.clone()).or_insert(0) += 1;
+            // Read by the comparison's field reader when applied; recorded again
+            // under the publish time it had.
+            let stamp = Some(Time::from_nanos(log_time_ns(msg.publish_time)));
+            return Some(Ok(Received {
+                receive_ns: msg.log_time,
+                input: Input::Measured(Measured {
+                    payload: msg.data,
+                    stamp,
+                }),
+            }));
+        }
         let kind = InputKind::of_type(&msg.topic.type_name)?;
         *inputs.entry(msg.topic.topic.clone()).or_insert(0) += 1;
         Some(
@@ -277,6 +341,7 @@ fn run_inputs(
         match e.output {
             super::Output::Vibration(_) => blocks += 1,
             super::Output::Harmonics(_) => harmonics += 1,
+            super::Output::Comparison(_) => comparisons += 1,
         }
         on_output(e);
     })?;
@@ -285,6 +350,7 @@ fn run_inputs(
         inputs,
         blocks,
         harmonics,
+        comparisons,
         span,
     })
 }

@@ -1,8 +1,11 @@
-//! The node's live comparison with a measured accelerometer topic, and the same run
-//! compared offline from its recording.
+//! The node's live comparison with a measured accelerometer topic, the same run
+//! compared offline from its recording, and replayed to the same comparisons.
+
+use std::path::Path;
 
 use super::scene::*;
 use crate::common::cli::succeeded;
+use gearnoise::recording::BagReader;
 use serde_json::Value;
 
 /// The `--ros-args` of a node comparing with the probe's echo on `/rig/accel`.
@@ -17,8 +20,19 @@ const COMPARE_ARGS: [&str; 8] = [
     "compare.sample_rate_hz:=51200.0",
 ];
 
+/// The payloads of `topic` in the bag at `path`, in log order.
+fn payloads(path: &Path, topic: &str) -> Vec<Vec<u8>> {
+    BagReader::open(path)
+        .unwrap()
+        .messages()
+        .map(|m| m.unwrap())
+        .filter(|m| m.topic.topic == topic)
+        .map(|m| m.data)
+        .collect()
+}
+
 #[test]
-fn live_comparison_recovers_a_known_gain_and_counts_bad_measured_messages() {
+fn live_comparison_recovers_a_known_gain_counts_bad_measured_messages_and_replays_exactly() {
     let scene = Scene::new("cmp");
     let dir = scene.dir();
     let bag = dir.join("bag");
@@ -106,4 +120,28 @@ fn live_comparison_recovers_a_known_gain_and_counts_bad_measured_messages() {
         let d = h["difference_db"].as_f64().unwrap();
         assert!((d - want).abs() < 0.5, "offline {h}, want {want:.2} dB");
     }
+    // Replay (on the parameters the bag records) takes the recorded measured stream as
+    // input again and reproduces every comparison the node published, to the bit.
+    let replayed = dir.join("replayed");
+    let out = succeeded(&["replay", &bag_s, "-o", replayed.to_str().unwrap()]);
+    for topic in ["/gearnoise/vibration", "/gearnoise/harmonic_comparison"] {
+        let (live, again) = (payloads(&bag, topic), payloads(&replayed, topic));
+        // The node may have stopped with inputs queued for a block it never computed;
+        // replay computes that one too.
+        assert!(
+            !live.is_empty() && again.len() >= live.len() && again.len() <= live.len() + 1,
+            "{topic}: {} replayed vs {} live",
+            again.len(),
+            live.len()
+        );
+        let same = live.iter().zip(&again).filter(|(a, b)| a == b).count();
+        assert_eq!(
+            same,
+            live.len(),
+            "{topic}: {same} of {} identical",
+            live.len()
+        );
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("comparisons of /rig/accel"), "{text}");
 }

@@ -10,7 +10,7 @@ use ros2_client::dds::rustdds::mio1::{Events, Interest, Poll, Token};
 use ros2_client::ros2::LogLevel;
 use ros2_client::{rosout, NodeName, Subscription};
 
-use super::compare::{CompareConfig, LiveCompare, MeasuredSubscription};
+use super::compare::{annotate, MeasuredSubscription};
 use super::diagnostics::{report, LoopStats};
 use super::params::node_options;
 use super::ros_args::RosArgs;
@@ -23,6 +23,7 @@ use crate::ros::{
     Clock, HarmonicComparison, HarmonicSpl, JointState, ShaftState, SurfaceProfile, Time,
     VibrationBlock,
 };
+use crate::session::compare::CompareConfig;
 use crate::session::parameter_events::live_changes;
 use crate::session::record::SessionRecorder;
 use crate::session::topics::{self as qos, TopicNames};
@@ -98,7 +99,7 @@ pub fn run(
     let mut session = Session::new(&params)?;
     let names = resolved_names(ros);
     let sim_time = params.flag("use_sim_time");
-    let compare = CompareConfig::from_params(&params)?;
+    let compare: Option<CompareConfig> = session.compare_config().cloned();
     let name = ros
         .node_name
         .clone()
@@ -165,16 +166,12 @@ pub fn run(
     let mut comparing = match &compare {
         Some(c) => Some((
             MeasuredSubscription::new(&mut node, &ros.resolve_topic(&c.topic), c)?,
-            LiveCompare::new(
-                c,
-                params.int("gear.pinion.teeth") as u32,
-                params.int("node.order_revolutions") as usize,
-                params.int("analysis.harmonics") as usize,
-            ),
             publisher::<HarmonicComparison>(&mut node, &names.comparison, qos::comparison_qos())?,
         )),
         None => None,
     };
+    // Bad measured messages at the last diagnostics report.
+    let mut bad_measured_reported = 0;
     let spinner = SpinnerThread::start(&mut node)?;
 
     let mut poll = Poll::new().map_err(|e| Error::dds("poll", e))?;
@@ -190,7 +187,7 @@ pub fn run(
     if let Some(c) = clock_sub.as_mut() {
         reg(&poll, c, 3)?;
     }
-    if let Some((m, _, _)) = comparing.as_mut() {
+    if let Some((m, _)) = comparing.as_mut() {
         reg(&poll, m.source(), 4)?;
     }
     let mut events = Events::with_capacity(16);
@@ -241,6 +238,12 @@ pub fn run(
         drain(&shaft, &mut stats, |m| held.push(Input::Shaft(m)));
         drain(&joint, &mut stats, |m| held.push(Input::Joint(m)));
         drain(&profile, &mut stats, |m| held.push(Input::Profile(m)));
+        if let Some((sub, _)) = &comparing {
+            sub.drain(|m| match m {
+                Ok(m) => held.push(Input::Measured(m)),
+                Err(why) => session.undecodable_measured(&why),
+            });
+        }
         let now = if sim_time { sim_now } else { Some(wall_ns()) };
         let Some(now) = now else { continue }; // sim time: inputs wait for the first /clock
         for input in held.drain(..) {
@@ -255,16 +258,6 @@ pub fn run(
                 }
             }
             session.receive(r);
-        }
-        if let Some((sub, live, _)) = comparing.as_mut() {
-            sub.drain(|m| {
-                if let (Some(rec), Ok((payload, stamp))) = (recorder.as_mut(), &m) {
-                    if let Err(e) = rec.measured(payload, now, *stamp) {
-                        result = Err(e);
-                    }
-                }
-                live.measured(m.map(|(payload, _)| payload), now);
-            });
         }
         // An accepted change of a live parameter is an input like the others:
         // applied in receive order, and recorded, so that a replay applies it
@@ -302,29 +295,11 @@ pub fn run(
         model_at_period_start = model_at_period_start.or(before.model_time_ns);
         for e in &out {
             let ok = match &e.output {
-                Output::Vibration(m) => {
-                    if let Some((_, live, _)) = comparing.as_mut() {
-                        live.predicted(m);
-                    }
-                    vib_pub.publish(m.clone()).is_ok()
-                }
-                Output::Harmonics(m) => {
-                    if let Some((_, live, cmp_pub)) = comparing.as_mut() {
-                        if let Some(c) = live.comparison(m) {
-                            if cmp_pub.publish(c.clone()).is_ok() {
-                                summary.published += 1;
-                            } else {
-                                summary.publish_failures += 1;
-                            }
-                            if let Some(rec) = recorder.as_mut() {
-                                if let Err(err) = rec.comparison(&c, now) {
-                                    result = Err(err);
-                                }
-                            }
-                        }
-                    }
-                    harm_pub.publish(m.clone()).is_ok()
-                }
+                Output::Vibration(m) => vib_pub.publish(m.clone()).is_ok(),
+                Output::Harmonics(m) => harm_pub.publish(m.clone()).is_ok(),
+                Output::Comparison(m) => comparing
+                    .as_ref()
+                    .is_some_and(|(_, p)| p.publish(m.clone()).is_ok()),
             };
             if ok {
                 summary.published += 1;
@@ -360,8 +335,8 @@ pub fn run(
                 _ => 0.0,
             };
             let mut d = report(Time::from_nanos(now as i64), &health, &stats, block_s);
-            if let Some((_, live, _)) = comparing.as_mut() {
-                live.annotate(&mut d);
+            if let Some(measured) = &health.measured {
+                annotate(&mut d, measured, &mut bad_measured_reported);
             }
             let _ = diag_pub.publish(d.clone());
             if let Some(rec) = recorder.as_mut() {

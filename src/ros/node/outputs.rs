@@ -60,6 +60,8 @@ impl OutputPublisher {
         let ok = match &e.output {
             Output::Vibration(m) => self.vibration.publish(m.clone()).is_ok(),
             Output::Harmonics(m) => self.harmonics.publish(m.clone()).is_ok(),
+            // The demo feeds no measured stream, so it makes no comparison.
+            Output::Comparison(_) => true,
         };
         if !ok {
             self.failures += 1;
