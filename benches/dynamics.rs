@@ -4,6 +4,12 @@
 //! one steady-state `analyze_system` call, for the reference gear and with
 //! random-phase undulation.
 //!
+//! The `runup_1s` group times a 1 s run-up (the demo rig's 1000 → 5000 rpm with
+//! torque steps, 100 Hz held inputs, 25.6 kHz outputs, the `bags/runup` drive)
+//! through the block loop the node and replay run, and the RK4 peer
+//! (`gearnoise::dynamics::peer`) on the same history: the ratio of the two is
+//! issue 16's figure.
+//!
 //! Run: `cargo bench --bench dynamics -- --warm-up-time 1 --measurement-time 3`
 
 use std::hint::black_box;
@@ -11,11 +17,14 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearnoise::analysis::analyze_system;
 use gearnoise::config::ParamSet;
+use gearnoise::demo::RunUp;
+use gearnoise::dynamics::peer::{held_pieces, PeerState, Rk4Peer};
 use gearnoise::dynamics::propagator::{CycleTable, ToothBasis};
 use gearnoise::dynamics::simulator::{DriveRamp, SimState, Simulator};
 use gearnoise::dynamics::stage_grid::StageGrid;
 use gearnoise::dynamics::{GearSystem, Method};
 use gearnoise::gear::rpm_to_rad_per_s;
+use gearnoise::pipeline::{BlockOutcome, Pipeline, PipelineSettings};
 
 fn params(sets: &[&str]) -> ParamSet {
     let mut p = ParamSet::nasa_glenn();
@@ -60,6 +69,58 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    group.finish();
+    runup(c);
+}
+
+/// The 1 s run-up through the pipeline and through the RK4 peer.
+fn runup(c: &mut Criterion) {
+    let rig = RunUp {
+        duration_s: 1.0,
+        ..RunUp::default()
+    };
+    let mut p = ParamSet::nasa_glenn();
+    p.apply_set("node.sample_rate_hz=25600")
+        .expect("valid parameter");
+    let samples = rig.samples();
+    let mut group = c.benchmark_group("runup_1s");
+    group.sample_size(10);
+    group.bench_function("pipeline", |b| {
+        b.iter(|| {
+            let settings = PipelineSettings {
+                block_samples: 256,
+                sample_rate_hz: 25_600.0,
+                ..PipelineSettings::default()
+            };
+            let mut pipe = Pipeline::new(&p, settings).expect("reference pipeline");
+            let mut sum = 0.0;
+            // Each input is offered once the blocks ending at or before its
+            // stamp are done (as the node schedules them).
+            for s in &samples {
+                while pipe.time_after_blocks(1) <= s.time + 1e-9 {
+                    if let BlockOutcome::Block(d) = pipe.step_block() {
+                        sum += d.accel[0][0];
+                    }
+                }
+                pipe.push_drive(*s).expect("valid input");
+            }
+            black_box(sum)
+        })
+    });
+    let system = GearSystem::from_params(&p).expect("reference system");
+    let peer = Rk4Peer::new(&system, 128).expect("the peer runs the reference");
+    let history: Vec<_> = samples
+        .iter()
+        .map(|s| (s.time, s.speed_rpm, s.torque_nm))
+        .collect();
+    let pieces = held_pieces(&history, rig.duration_s);
+    group.bench_function("rk4_peer", |b| {
+        b.iter(|| {
+            let (mut x, mut phase) = (PeerState::zeros(), 0.0);
+            peer.run(&mut x, &mut phase, &pieces);
+            black_box(x)
+        })
+    });
     group.finish();
 }
 

@@ -9,9 +9,10 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::bench_session::{bench_replay, bench_session};
+use super::bench_session::{bench_replay, bench_session, print_peer, time_pieces};
 use super::RecordedConfigArgs;
 use crate::analysis::analyze_system;
+use crate::dynamics::peer::PeerPiece;
 use crate::dynamics::simulator::{DriveRamp, SimState, Simulator};
 use crate::dynamics::{GearSystem, Method};
 
@@ -51,6 +52,11 @@ pub struct BenchArgs {
     /// streams as VibrationBlocks, written to a temporary bag first), in (0, 3600].
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     compare_seconds: Option<f64>,
+    /// Also time the plain event-aligned RK4 peer (128 steps per mesh cycle,
+    /// states only) on the same speed/torque history (the transient run's, or
+    /// with --replay the bag's), and print both real-time factors and their ratio.
+    #[arg(long)]
+    peer: bool,
 }
 
 /// CPU time of this thread, s, where the OS reports it.
@@ -148,7 +154,7 @@ pub fn run(args: &BenchArgs) -> crate::Result<()> {
         return super::bench_compare::bench_compare(seconds, args.sample_rate_hz);
     }
     if let Some(bag) = &args.replay {
-        return bench_replay(bag, &args.config);
+        return bench_replay(bag, &args.config, args.peer);
     }
     let (params, _) = args.config.load_for(None)?;
     if args.session {
@@ -182,10 +188,19 @@ pub fn run(args: &BenchArgs) -> crate::Result<()> {
     });
     let (first_wall, _) = first.elapsed();
     let clock = Clock::start();
+    let mut pieces = Vec::new();
     let mut done = block;
     let (mut worst_wall, mut blocks) = (0.0_f64, 0usize);
     while done < samples {
         let n = block.min(samples - done);
+        let d = drive_at(done, n);
+        pieces.push(PeerPiece {
+            seconds: n as f64 * dt,
+            speed_start_rpm: d.speed_start_rpm,
+            speed_end_rpm: d.speed_end_rpm,
+            torque_start_nm: d.torque_start_nm,
+            torque_end_nm: d.torque_end_nm,
+        });
         let t = Instant::now();
         sim.advance(&mut state, &drive_at(done, n), dt, n, |y| checksum += y[3]);
         worst_wall = worst_wall.max(t.elapsed().as_secs_f64());
@@ -219,6 +234,13 @@ pub fn run(args: &BenchArgs) -> crate::Result<()> {
             worst_wall * 1e3,
             first_wall * 1e3,
         );
+    }
+    if args.peer && !pieces.is_empty() {
+        let mut run = None;
+        let times = time_pieces(&system, &pieces, &mut run)?;
+        if let Some((seconds, steps)) = run {
+            print_peer(1, simulated, (wall, cpu), seconds, steps, times);
+        }
     }
     let clock = Clock::start();
     for _ in 0..repeats {

@@ -5,6 +5,7 @@ pub mod coefficients;
 pub mod equations;
 pub mod grid;
 pub mod lti;
+pub mod peer;
 pub mod periodic;
 pub mod periodic_table;
 pub mod propagator;
