@@ -465,3 +465,14 @@ pub fn with_renamed_topics(src: &Path, dst: &Path, topic: impl Fn(&str) -> Strin
     }
     w.finish().unwrap();
 }
+
+/// The payloads of `topic` in the bag at `path`, in log order.
+pub fn topic_payloads(path: &Path, topic: &str) -> Vec<Vec<u8>> {
+    BagReader::open(path)
+        .unwrap()
+        .messages()
+        .map(|m| m.unwrap())
+        .filter(|m| m.topic.topic == topic)
+        .map(|m| m.data)
+        .collect()
+}

@@ -1,11 +1,9 @@
 //! The node's live comparison with a measured accelerometer topic, the same run
 //! compared offline from its recording, and replayed to the same comparisons.
 
-use std::path::Path;
-
 use super::scene::*;
+use crate::common::bags::topic_payloads;
 use crate::common::cli::succeeded;
-use gearnoise::recording::BagReader;
 use serde_json::Value;
 
 /// The `--ros-args` of a node comparing with the probe's echo on `/rig/accel`.
@@ -19,17 +17,6 @@ const COMPARE_ARGS: [&str; 8] = [
     "-p",
     "compare.sample_rate_hz:=51200.0",
 ];
-
-/// The payloads of `topic` in the bag at `path`, in log order.
-fn payloads(path: &Path, topic: &str) -> Vec<Vec<u8>> {
-    BagReader::open(path)
-        .unwrap()
-        .messages()
-        .map(|m| m.unwrap())
-        .filter(|m| m.topic.topic == topic)
-        .map(|m| m.data)
-        .collect()
-}
 
 #[test]
 fn live_comparison_recovers_a_known_gain_counts_bad_measured_messages_and_replays_exactly() {
@@ -125,7 +112,10 @@ fn live_comparison_recovers_a_known_gain_counts_bad_measured_messages_and_replay
     let replayed = dir.join("replayed");
     let out = succeeded(&["replay", &bag_s, "-o", replayed.to_str().unwrap()]);
     for topic in ["/gearnoise/vibration", "/gearnoise/harmonic_comparison"] {
-        let (live, again) = (payloads(&bag, topic), payloads(&replayed, topic));
+        let (live, again) = (
+            topic_payloads(&bag, topic),
+            topic_payloads(&replayed, topic),
+        );
         // The node may have stopped with inputs queued for a block it never computed;
         // replay computes that one too.
         assert!(

@@ -6,6 +6,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use super::scene::*;
+use crate::common::bags::topic_payloads;
 use crate::common::cli::succeeded;
 use crate::common::netns::signal;
 use gearnoise::recording::BagReader;
@@ -373,17 +374,11 @@ fn replaying_a_node_recording_reproduces_its_outputs_exactly() {
     )
     .unwrap();
     assert_eq!(first_block.sample_rate_hz, 25_600.0);
-    let payloads = |path: &Path, topic: &str| -> Vec<Vec<u8>> {
-        BagReader::open(path)
-            .unwrap()
-            .messages()
-            .map(|m| m.unwrap())
-            .filter(|m| m.topic.topic == topic)
-            .map(|m| m.data)
-            .collect()
-    };
     for topic in ["/gearnoise/vibration", "/gearnoise/harmonics"] {
-        let (live, again) = (payloads(&bag, topic), payloads(&replayed, topic));
+        let (live, again) = (
+            topic_payloads(&bag, topic),
+            topic_payloads(&replayed, topic),
+        );
         assert!(
             live.len() > 50 || topic.ends_with("harmonics"),
             "{topic}: {}",
