@@ -1,10 +1,10 @@
 //! Publishing a session's outputs on DDS outside the node loop (`gearnoise demo --dds`).
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use ros2_client::{Node, NodeName, NodeOptions, Publisher};
 
-use super::topics::{publisher, SpinnerThread};
+use super::topics::{publisher, wait_for_discovery, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
 use crate::ros::{HarmonicSpl, VibrationBlock};
@@ -44,15 +44,9 @@ impl OutputPublisher {
     /// Waits up to `timeout` for a subscriber of the vibration topic (then half a
     /// second more for the match to settle); whether one was found.
     pub fn wait_for_subscriber(&self, timeout: Duration) -> bool {
-        let deadline = Instant::now() + timeout;
-        while Instant::now() < deadline {
-            if self.vibration.get_subscription_count(&self.node) > 0 {
-                std::thread::sleep(Duration::from_millis(500));
-                return true;
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        false
+        wait_for_discovery(timeout, None, || {
+            self.vibration.get_subscription_count(&self.node) > 0
+        })
     }
 
     /// Publishes one output.

@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 
 use ros2_client::{NodeName, NodeOptions, Publisher};
 
-use super::topics::{publisher, wall_ns, SpinnerThread};
+use super::topics::{publisher, wait_for_discovery, wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
 use crate::recording::BagReader;
@@ -147,14 +147,10 @@ pub fn play(
     };
     let spinner = SpinnerThread::start(&mut node)?;
     // Discovery: wait for the receivers (the first samples would be lost otherwise).
-    let deadline = Instant::now() + Duration::from_secs_f64(opts.wait_s);
-    while Instant::now() < deadline && !stop.load(Ordering::Relaxed) {
-        if pubs.values().all(|p| p.subscribers(&node) > 0) {
-            std::thread::sleep(Duration::from_millis(500));
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    let wait = Duration::from_secs_f64(opts.wait_s);
+    wait_for_discovery(wait, Some(&stop), || {
+        pubs.values().all(|p| p.subscribers(&node) > 0)
+    });
 
     let result = send_all(&reader, input, opts, &pubs, clock_pub.as_ref(), &stop);
     let result = result.map(|mut s| {

@@ -14,7 +14,9 @@ use ros2_client::{Name, NodeName, NodeOptions, Parameter, ServiceMapping, Servic
 use serde_json::json;
 
 use super::params::to_ros;
-use super::topics::{publisher, qos_profile, subscription, wall_ns, SpinnerThread};
+use super::topics::{
+    publisher, qos_profile, subscription, wait_for_discovery, wall_ns, SpinnerThread,
+};
 use super::DdsEnv;
 use crate::config::Value;
 use crate::error::{Error, Result};
@@ -167,17 +169,11 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
     }
 
     // Discovery.
-    let t_disc = Instant::now();
-    while t_disc.elapsed() < Duration::from_secs(10) && !stop.load(Ordering::Relaxed) {
-        let ready = (!o.publishes() && o.latency_steps == 0)
+    wait_for_discovery(Duration::from_secs(10), Some(&stop), || {
+        (!o.publishes() && o.latency_steps == 0)
             || shaft.get_subscription_count(&node) > 0
-            || joint.get_subscription_count(&node) > 0;
-        if ready {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    std::thread::sleep(Duration::from_millis(500));
+            || joint.get_subscription_count(&node) > 0
+    });
 
     if let Some(client) = &setter {
         for assignment in &o.set_params {

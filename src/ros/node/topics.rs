@@ -1,4 +1,8 @@
-//! Typed topics, publishers and subscriptions with the QoS of `session::topics`.
+//! Typed topics, publishers and subscriptions with the QoS of `session::topics`, and the
+//! wait for DDS discovery.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 use ros2_client::qos::{Durability, History, Reliability, WhenFull};
 use ros2_client::{Name, Node, Publisher, QosProfile, Subscription};
@@ -86,9 +90,72 @@ impl SpinnerThread {
     }
 }
 
+/// How often [`wait_for_discovery`] looks again.
+const DISCOVERY_POLL: Duration = Duration::from_millis(20);
+/// How long [`wait_for_discovery`] lets a found match settle (the peer's side of the
+/// match, e.g. its reader of the first samples, may still be on its way).
+pub const DISCOVERY_SETTLE: Duration = Duration::from_millis(500);
+
+/// Waits up to `timeout` for DDS discovery: until `matched()` (then [`DISCOVERY_SETTLE`]
+/// more) or until `stop` is set; whether it matched. `matched` is asked every 20 ms.
+pub fn wait_for_discovery(
+    timeout: Duration,
+    stop: Option<&AtomicBool>,
+    mut matched: impl FnMut() -> bool,
+) -> bool {
+    let deadline = Instant::now() + timeout;
+    let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
+    while Instant::now() < deadline && !stopped() {
+        if matched() {
+            std::thread::sleep(DISCOVERY_SETTLE);
+            return true;
+        }
+        std::thread::sleep(DISCOVERY_POLL);
+    }
+    false
+}
+
 /// The wall clock, ns since the Unix epoch.
 pub fn wall_ns() -> u64 {
     std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos() as u64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_discovery_wait_settles_after_a_match_and_gives_up_on_timeout_or_stop() {
+        // Matched on the third look: about two polls, then the settling time.
+        let (mut looks, t) = (0, Instant::now());
+        assert!(wait_for_discovery(Duration::from_secs(5), None, || {
+            looks += 1;
+            looks == 3
+        }));
+        assert_eq!(looks, 3);
+        assert!(t.elapsed() >= DISCOVERY_SETTLE + 2 * DISCOVERY_POLL);
+        // Never matched: false once the timeout has passed, without settling.
+        let t = Instant::now();
+        assert!(!wait_for_discovery(
+            Duration::from_millis(100),
+            None,
+            || false
+        ));
+        let waited = t.elapsed();
+        assert!(
+            waited >= Duration::from_millis(100) && waited < DISCOVERY_SETTLE,
+            "{waited:?}"
+        );
+        // Stopped: false at once, without asking.
+        let stop = AtomicBool::new(true);
+        let t = Instant::now();
+        assert!(!wait_for_discovery(
+            Duration::from_secs(5),
+            Some(&stop),
+            || { panic!("asked after the stop") }
+        ));
+        assert!(t.elapsed() < Duration::from_secs(1));
+    }
 }
