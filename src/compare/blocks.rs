@@ -1,6 +1,6 @@
 //! Where the blocks of a recorded stream without `header.stamp` start, from
 //! their log (receive) times, with the whole recording at hand: the offline
-//! counterpart of [`super::signal::BlockCount`], which can only look back.
+//! counterpart of [`BlockCount`], which can only look back (the node's).
 //!
 //! A block's receive time is its true end plus a latency ≥ 0. Within a run
 //! of the publisher, R_k − (samples counted up to block k's end) / fs is the
@@ -12,8 +12,6 @@
 //! new run (a restart of the publisher). Exact when the latency of at least
 //! one block of each stretch between losses is zero and every latency is
 //! below half a block.
-
-use super::signal::MAX_COUNT_DRIFT_NS;
 
 /// One headerless block: receive time (ns), samples, rate (Hz).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,11 +35,6 @@ pub struct Placement {
     pub restarts: usize,
 }
 
-/// ns of `samples` samples at `fs`, rounded once.
-fn ns(samples: u64, fs: f64) -> i64 {
-    (samples as f64 * 1e9 / fs).round() as i64
-}
-
 /// Places `blocks`; see the [module docs](self).
 pub fn place(blocks: &[Received]) -> Placement {
     let mut order: Vec<usize> = (0..blocks.len()).collect();
@@ -61,7 +54,7 @@ pub fn place(blocks: &[Received]) -> Placement {
         while end < order.len() {
             let b = blocks[order[end]];
             let after = counted + b.samples as u64;
-            let y = b.received_ns.saturating_sub(ns(after, fs));
+            let y = b.received_ns.saturating_sub(samples_ns(after, fs));
             let jump = if ys.is_empty() { 0 } else { y.abs_diff(floor) };
             if b.fs != fs || jump > MAX_COUNT_DRIFT_NS as u64 {
                 break;
@@ -87,7 +80,7 @@ pub fn place(blocks: &[Received]) -> Placement {
                 out.lost_blocks += (steps * n - lost_samples) / n;
                 lost_samples = steps * n;
             }
-            out.starts[i] = base.saturating_add(ns(before + lost_samples, fs));
+            out.starts[i] = base.saturating_add(samples_ns(before + lost_samples, fs));
         }
         if k > 0 {
             out.restarts += 1;
@@ -95,4 +88,48 @@ pub fn place(blocks: &[Received]) -> Placement {
         k = end;
     }
     out
+}
+
+/// A headerless block further than this from where the count of samples puts it
+/// (a gap, a restart of the publisher) restarts the count at its receive time, ns.
+pub const MAX_COUNT_DRIFT_NS: i64 = 250_000_000;
+
+/// Nanoseconds of `samples` samples at `fs` Hz, rounded.
+fn samples_ns(samples: u64, fs: f64) -> i64 {
+    (samples as f64 * 1e9 / fs).round() as i64
+}
+
+/// Where the blocks of a stream without `header.stamp` start: a block ends
+/// when it is received, and the next follows on by the count of samples
+/// (exact spacing, whatever the receive jitter) while that stays within
+/// [`MAX_COUNT_DRIFT_NS`] of its own receive time. The same rule live (the
+/// node's comparison) and offline (`compare` on the recording). Integer
+/// throughout: the start of block k is the anchor (ns) plus the samples
+/// counted since it, converted once, so nothing accumulates in rounding.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BlockCount {
+    /// Start of the count (ns) and the rate it counts at (Hz).
+    anchor: Option<(i64, f64)>,
+    /// Samples counted since the anchor.
+    counted: u64,
+}
+
+impl BlockCount {
+    /// The start (ns) of a block of `samples` samples at `fs` Hz received at `received_ns`.
+    pub fn start(&mut self, received_ns: i64, samples: usize, fs: f64) -> i64 {
+        let n = samples as u64;
+        let duration = samples_ns(n, fs);
+        if let Some((anchor, rate)) = self.anchor {
+            let start = anchor.saturating_add(samples_ns(self.counted, fs));
+            let drift = start.saturating_add(duration).abs_diff(received_ns);
+            if rate == fs && drift <= MAX_COUNT_DRIFT_NS as u64 {
+                self.counted += n;
+                return start;
+            }
+        }
+        let start = received_ns.saturating_sub(duration);
+        self.anchor = Some((start, fs));
+        self.counted = n;
+        start
+    }
 }

@@ -8,14 +8,17 @@
 
 pub mod align;
 pub mod blocks;
+pub mod field;
 pub mod live;
 pub mod order;
 pub mod plots;
 pub mod quality;
+pub mod read;
 pub mod replayed;
 pub mod report;
 pub mod signal;
 pub mod synthetic;
+pub mod tacho;
 
 use std::path::{Path, PathBuf};
 
