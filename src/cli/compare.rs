@@ -214,10 +214,13 @@ fn options(
 pub fn run(args: &CompareArgs) -> crate::Result<()> {
     let (input, replay) = resolve(args)?;
     let (options, recorded) = options(args, &input, replay.as_deref())?;
-    let report = compare::compare(&input, &options)?;
-    for w in &report.warnings {
+    // The warnings come first, also when the comparison then fails.
+    let mut warnings = Vec::new();
+    let result = compare::compare_warned(&input, &options, &mut warnings);
+    for w in &warnings {
         eprintln!("gearnoise: warning: {w}");
     }
+    let report = result?;
     // With --json stdout stays pure JSON: the notes go to stderr.
     let note = |line: String| {
         if args.json {

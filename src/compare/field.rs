@@ -24,6 +24,8 @@ pub struct FieldReader {
     scale: f64,
     sample_rate_hz: Option<f64>,
     scratch: Vec<Vec<f64>>,
+    /// The last block's own `sample_rate_hz`, when the given rate replaced a different one.
+    replaced: Option<f64>,
 }
 
 /// What one message holds of a [`FieldReader`]'s field.
@@ -92,6 +94,7 @@ impl FieldReader {
             scale: req.scaling.scale,
             sample_rate_hz: req.sampling.sample_rate_hz,
             scratch: vec![Vec::new(); 4],
+            replaced: None,
         })
     }
 
@@ -105,9 +108,17 @@ impl FieldReader {
         self.shape
     }
 
+    /// The own `sample_rate_hz` of the block last read, Hz, when the given
+    /// sample rate replaced it with a different one (by more than 1e-6):
+    /// levels and times follow the given rate, which the caller reports.
+    pub fn replaced_rate(&self) -> Option<f64> {
+        self.replaced
+    }
+
     /// Reads one CDR payload.
     pub fn read(&mut self, payload: &[u8]) -> Result<Piece, CompareError> {
         self.scratch.iter_mut().for_each(Vec::clear);
+        self.replaced = None;
         self.extractor
             .extract(payload, &mut self.scratch)
             .map_err(|e| field_error(&self.spec, e.to_string()))?;
@@ -120,6 +131,12 @@ impl FieldReader {
             Shape::Array => {
                 let rate_slot = if self.has_stamp { 3 } else { 1 };
                 let own = self.has_rate.then(|| self.scratch[rate_slot][0]);
+                self.replaced = own.filter(|own| {
+                    self.sample_rate_hz.is_some_and(|given| {
+                        let off = (own / given - 1.0).abs();
+                        off.is_nan() || off > 1e-6
+                    })
+                });
                 let (low, high) = super::SAMPLE_RATE_RANGE_HZ;
                 match self.sample_rate_hz.or(own) {
                     Some(r) if (low..=high).contains(&r) => Some(r),

@@ -197,6 +197,17 @@ pub fn topic_of_type(path: &Path, type_name: &str) -> Result<Option<String>, Com
 
 /// Runs the whole comparison of the bag at `path`.
 pub fn compare(path: &Path, options: &CompareOptions) -> Result<CompareReport, CompareError> {
+    compare_warned(path, options, &mut Vec::new())
+}
+
+/// [`compare`], with the warnings about the streams (bad input, one line
+/// each; also in the report) put into `warnings` as soon as they are found,
+/// so that a comparison failing afterwards still has them.
+pub fn compare_warned(
+    path: &Path,
+    options: &CompareOptions,
+    warnings: &mut Vec<String>,
+) -> Result<CompareReport, CompareError> {
     let mut requests = vec![options.measured.clone(), options.speed.clone()];
     requests.extend(options.torque.clone());
     if options.replay.is_none() {
@@ -215,11 +226,16 @@ pub fn compare(path: &Path, options: &CompareOptions) -> Result<CompareReport, C
         .min()
         .unwrap_or(0);
     let origin = first - first.rem_euclid(1_000_000_000);
-    let measured = raw[0].to_signal(options.measured.sampling.sample_rate_hz, origin)?;
-    let predicted = predicted_raw.to_signal(options.predicted.sampling.sample_rate_hz, origin)?;
+    let mut signal_of = |raw: &signal::RawStream, fs: Option<f64>| {
+        let s = raw.to_signal(fs, origin)?;
+        warnings.extend(s.warnings.iter().cloned());
+        Ok::<_, CompareError>(s)
+    };
+    let measured = signal_of(&raw[0], options.measured.sampling.sample_rate_hz)?;
+    let predicted = signal_of(&predicted_raw, options.predicted.sampling.sample_rate_hz)?;
     let speed = match options.tacho_pulses_per_rev {
         Some(n) => signal::tacho_speed(
-            &raw[1].to_signal(options.speed.sampling.sample_rate_hz, origin)?,
+            &signal_of(&raw[1], options.speed.sampling.sample_rate_hz)?,
             n,
         )?,
         None => raw[1].to_track(origin),

@@ -13,14 +13,16 @@ pub const RATE_TOLERANCE: f64 = 0.01;
 
 /// How many of something, and the span of time (ns) they cover.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-struct Tally {
-    count: u64,
+pub struct Tally {
+    /// How many.
+    pub count: u64,
     first: i64,
     last: i64,
 }
 
 impl Tally {
-    fn add(&mut self, count: u64, first: i64, last: i64) {
+    /// Adds `count` more over `first`–`last` ns.
+    pub fn add(&mut self, count: u64, first: i64, last: i64) {
         if self.count == 0 {
             (self.first, self.last) = (first, last);
         }
@@ -30,7 +32,7 @@ impl Tally {
     }
 
     /// `"{stream}: {count} {what} in a–b s{consequence}"`, if any.
-    fn line(&self, stream: &str, what: &str, consequence: &str) -> Option<String> {
+    pub fn line(&self, stream: &str, what: &str, consequence: &str) -> Option<String> {
         (self.count > 0).then(|| {
             format!(
                 "{stream}: {} {what} in {:.3}–{:.3} s{consequence}",
@@ -110,11 +112,46 @@ pub fn place(
 }
 
 /// A warning when the stamps' rate `from_stamps` (Hz) disagrees with the
-/// given `fs` by more than [`RATE_TOLERANCE`].
-pub fn rate_warning(name: &str, fs: f64, from_stamps: f64, option: &str) -> Option<String> {
-    ((from_stamps / fs - 1.0).abs() > RATE_TOLERANCE).then(|| {
-        format!(
-            "{name}: the stamps are spaced for {from_stamps:.1} Hz, {option} says {fs} Hz (levels and times follow {option})"
-        )
-    })
+/// given `fs` by more than [`RATE_TOLERANCE`]: the count and time span of
+/// the messages concerned (`span`), and which rate the levels follow.
+pub fn rate_warning(
+    name: &str,
+    fs: f64,
+    from_stamps: f64,
+    option: &str,
+    span: Tally,
+) -> Option<String> {
+    if (from_stamps / fs - 1.0).abs() <= RATE_TOLERANCE {
+        return None;
+    }
+    span.line(
+        name,
+        "messages",
+        &format!(
+            ": the stamps are spaced for {from_stamps:.1} Hz, {option} says {fs} Hz (levels and times follow {option})"
+        ),
+    )
+}
+
+/// A warning when stamped blocks `sorted` (by stamp) are spaced for another
+/// rate than the `fs` they are read at (`option` names where it is from):
+/// the median over consecutive blocks of one block's samples over the time
+/// to the next (robust to lost and repeated blocks), counting the blocks
+/// spaced more than [`RATE_TOLERANCE`] off `fs`.
+pub fn block_rate_warning(name: &str, sorted: &[Piece], fs: f64, option: &str) -> Option<String> {
+    let spacing: Vec<(i64, f64)> = sorted
+        .windows(2)
+        .filter(|w| w[1].0 > w[0].0 && w[0].3 > 0)
+        .map(|w| (w[0].0, w[0].3 as f64 * 1e9 / (w[1].0 - w[0].0) as f64))
+        .collect();
+    let mut rates: Vec<f64> = spacing.iter().map(|s| s.1).collect();
+    rates.sort_by(f64::total_cmp);
+    let median = *rates.get(rates.len() / 2)?;
+    let mut off = Tally::default();
+    for &(t, r) in &spacing {
+        if (r / fs - 1.0).abs() > RATE_TOLERANCE {
+            off.add(1, t, t);
+        }
+    }
+    rate_warning(name, fs, median, option, off)
 }

@@ -6,7 +6,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use super::blocks::{Placement, Received};
-use super::field::FieldReader;
+use super::field::{FieldReader, RATE_FIELD};
+use super::quality::Tally;
 use super::signal::{RawStream, Request};
 use super::CompareError;
 use crate::recording::BagReader;
@@ -30,6 +31,39 @@ fn headerless_note(name: &str, received: &[Received], placed: &Placement) -> Opt
             t1 as f64 * 1e-9
         )
     })
+}
+
+/// Blocks whose own `sample_rate_hz` a given sample rate replaced.
+#[derive(Debug, Clone, Copy, Default)]
+struct Replaced {
+    blocks: Tally,
+    /// Lowest and highest own rate, Hz.
+    own: Option<(f64, f64)>,
+}
+
+impl Replaced {
+    fn add(&mut self, own: f64, stamp: i64) {
+        self.blocks.add(1, stamp, stamp);
+        let (low, high) = self.own.unwrap_or((own, own));
+        self.own = Some((low.min(own), high.max(own)));
+    }
+
+    /// The warning, if any block was concerned.
+    fn line(&self, name: &str, given: Option<f64>) -> Option<String> {
+        let ((low, high), given) = (self.own?, given?);
+        let own = if low == high {
+            format!("{low} Hz")
+        } else {
+            format!("{low}–{high} Hz")
+        };
+        self.blocks.line(
+            name,
+            &format!(
+                "blocks whose own {RATE_FIELD} ({own}) the given sample rate {given} Hz replaces"
+            ),
+            " (levels and times follow the given rate)",
+        )
+    }
 }
 
 /// A log time (ns, unsigned) as signed ns; past 2262 it saturates.
@@ -77,6 +111,7 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
         .collect();
     // Headerless blocks per stream: (piece index, as received), placed at the end.
     let mut headerless: Vec<Vec<(usize, Received)>> = vec![Vec::new(); requests.len()];
+    let mut replaced = vec![Replaced::default(); requests.len()];
     for msg in reader.messages() {
         let msg = msg.map_err(CompareError::Bag)?;
         let Some(topic_jobs) = jobs.get_mut(&msg.topic.topic) else {
@@ -100,6 +135,9 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
                 }
                 (None, None) => received,
             };
+            if let Some(own) = field.replaced_rate() {
+                replaced[*slot].add(own, stamp);
+            }
             let stream = &mut out[*slot];
             let start = stream.values.len();
             stream.values.extend_from_slice(&piece.values);
@@ -107,6 +145,11 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
                 .pieces
                 .push((stamp, piece.rate, start, piece.values.len()));
         }
+    }
+    for ((stream, r), req) in out.iter_mut().zip(&replaced).zip(requests) {
+        stream
+            .notes
+            .extend(r.line(&stream.name, req.sampling.sample_rate_hz));
     }
     for (stream, blocks) in out.iter_mut().zip(&headerless) {
         let received: Vec<Received> = blocks.iter().map(|b| b.1).collect();

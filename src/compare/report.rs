@@ -420,10 +420,14 @@ impl CompareReport {
             "predicted {} ({} Hz)",
             self.predicted, self.predicted_sample_rate_hz
         );
+        let correlation = match a.correlation.is_nan() {
+            true => "not estimated: --max-delay 0".to_string(),
+            false => format!("correlation {:.3}", a.correlation),
+        };
         let _ = writeln!(
             out,
-            "delay {:.6} s ({:.2} samples at the predicted {} Hz, correlation {:.3}); {} windows of {} revolutions ({} unsteady, {} with gaps skipped)",
-            a.delay_s, a.delay_samples, self.predicted_sample_rate_hz, a.correlation, self.windows, self.revolutions,
+            "delay {:.6} s ({:.2} samples at the predicted {} Hz, {correlation}); {} windows of {} revolutions ({} unsteady, {} with gaps skipped)",
+            a.delay_s, a.delay_samples, self.predicted_sample_rate_hz, self.windows, self.revolutions,
             self.skipped_unsteady, self.skipped_gaps
         );
         let _ = writeln!(
@@ -438,14 +442,14 @@ impl CompareReport {
             let l = &h.levels;
             let _ = writeln!(
                 out,
-                "{:>8}  {:>8.2}  {:>9.2}  {:>+5.2}  {:>10.3}  {:>8.0}/{:.0}",
+                "{:>8}  {:>8}  {:>9}  {:>5}  {:>10}  {:>8}/{}",
                 l.order,
-                l.measured_db,
-                l.predicted_db,
-                l.difference_db,
-                h.track_correlation,
-                h.measured_peak_rpm,
-                h.predicted_peak_rpm
+                cell(l.measured_db, 2, false),
+                cell(l.predicted_db, 2, false),
+                cell(l.difference_db, 2, true),
+                cell(h.track_correlation, 3, false),
+                cell(h.measured_peak_rpm, 0, false),
+                cell(h.predicted_peak_rpm, 0, false)
             );
         }
         let _ = writeln!(
@@ -454,21 +458,40 @@ impl CompareReport {
         );
         for s in &self.segments {
             for l in &s.harmonics {
-                let _ =
-                    writeln!(
+                let _ = writeln!(
                     out,
-                    "{:>5.0}–{:<5.0}  {:>5.1}–{:<5.1}  {:>7}  {:>8}  {:>8.2}  {:>9.2}  {:>+5.2}",
-                    s.speed_rpm[0], s.speed_rpm[1], s.torque_nm[0], s.torque_nm[1], s.windows,
-                    l.order, l.measured_db, l.predicted_db, l.difference_db
+                    "{:>5.0}–{:<5.0}  {:>5}–{:<5}  {:>7}  {:>8}  {:>8}  {:>9}  {:>5}",
+                    s.speed_rpm[0],
+                    s.speed_rpm[1],
+                    cell(s.torque_nm[0], 1, false),
+                    cell(s.torque_nm[1], 1, false),
+                    s.windows,
+                    l.order,
+                    cell(l.measured_db, 2, false),
+                    cell(l.predicted_db, 2, false),
+                    cell(l.difference_db, 2, true)
                 );
             }
         }
         let o = &self.overall;
         let _ = writeln!(
             out,
-            "\noverall: RMS dB error {:.2} dB, mean {:+.2} dB, track correlation {:.3}",
-            o.rms_db_error, o.mean_db_error, o.track_correlation
+            "\noverall: RMS dB error {} dB, mean {} dB, track correlation {}",
+            cell(o.rms_db_error, 2, false),
+            cell(o.mean_db_error, 2, true),
+            cell(o.track_correlation, 3, false)
         );
         out
+    }
+}
+
+/// A number of the table with `digits` decimals (`+` sign when `signed`);
+/// `n/a` for NaN, a value that is undefined (a correlation of fewer than two
+/// windows, a level difference without a finite level, no torque stream).
+fn cell(v: f64, digits: usize, signed: bool) -> String {
+    match (v.is_nan(), signed) {
+        (true, _) => "n/a".into(),
+        (false, true) => format!("{v:+.digits$}"),
+        (false, false) => format!("{v:.digits$}"),
     }
 }

@@ -272,13 +272,23 @@ impl RawStream {
             (fs, t0, len),
             index,
         )?;
+        let option = match given {
+            Some(_) => "--sample-rate",
+            None => "the blocks' sample_rate_hz",
+        };
         if let (Some(given), None) = (given, block_rate) {
-            let from_stamps = stamp_rate(&pieces);
-            let option = "--sample-rate";
-            warnings.extend(
-                from_stamps
-                    .and_then(|r| super::quality::rate_warning(&self.name, given, r, option)),
-            );
+            let mut span = super::quality::Tally::default();
+            for p in &pieces {
+                span.add(1, p.0, p.0);
+            }
+            warnings
+                .extend(stamp_rate(&pieces).and_then(|r| {
+                    super::quality::rate_warning(&self.name, given, r, option, span)
+                }));
+        } else if block_rate.is_some() {
+            warnings.extend(super::quality::block_rate_warning(
+                &self.name, &pieces, fs, option,
+            ));
         }
         warnings.extend(self.notes.iter().cloned());
         if block_rate.is_none() {

@@ -340,3 +340,139 @@ fn nan_overlapping_backwards_and_off_rate_samples_are_warned_about() {
         &["/rig/accel:accel_px", "no usable sample", "non-finite"],
     );
 }
+
+/// `case`'s compare arguments with `edit` applied, run: (exit code, stdout, stderr).
+fn run_edited(
+    case: &super::known::Case,
+    edit: impl Fn(&mut Vec<String>),
+) -> (Option<i32>, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = case.write(dir.path());
+    let mut args = case.args(&bag);
+    edit(&mut args);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = super::common::cli::run(&args);
+    (
+        out.status.code(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// The line of `stderr` that contains `needle`.
+fn warning_with<'a>(stderr: &'a str, needle: &str) -> &'a str {
+    stderr
+        .lines()
+        .find(|l| l.contains(needle))
+        .unwrap_or_else(|| panic!("no warning with {needle:?}: {stderr}"))
+}
+
+/// The count a `gearnoise: warning: /rig/accel:accel_px: COUNT …` line gives.
+fn measured_warning_count(line: &str) -> u64 {
+    line.strip_prefix("gearnoise: warning: /rig/accel:accel_px: ")
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count: {line}"))
+}
+
+/// Sets option `name` to `value` in `args` (appending it when missing).
+fn set_option(args: &mut Vec<String>, name: &str, value: &str) {
+    match args.iter().position(|a| a == name) {
+        Some(i) => args[i + 1] = value.into(),
+        None => args.extend([name.into(), value.into()]),
+    }
+}
+
+/// A `--sample-rate` that disagrees with the blocks' own `sample_rate_hz`
+/// replaces it (the option is explicit) with a one-line warning that counts
+/// the blocks and gives their time span; an agreeing one says nothing.
+#[test]
+fn a_sample_rate_replacing_the_blocks_own_is_warned_about() {
+    use super::known::{Case, Shape};
+    let case = Case::new(Shape::RatedBlocks, 51_200.0);
+    let (code, _, stderr) = run_edited(&case, |a| set_option(a, "--sample-rate", "50000"));
+    let line = warning_with(&stderr, "the given sample rate 50000 Hz replaces");
+    assert!(
+        line.contains("blocks whose own sample_rate_hz (51200 Hz)")
+            && line.contains(" in 1767225600."),
+        "{line}"
+    );
+    assert!(measured_warning_count(line) > 40, "{line}");
+    assert!(code.is_some(), "{stderr}");
+    let (code, _, stderr) = run_edited(&case, |a| set_option(a, "--sample-rate", "51200"));
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(!stderr.contains("replaces"), "{stderr}");
+}
+
+/// Warnings about the streams are printed also when the comparison then
+/// fails: a NaN block, then every window too unsteady (exit 2).
+#[test]
+fn warnings_are_kept_when_the_comparison_fails_afterwards() {
+    use super::known::{Case, Shape};
+    let case = Case {
+        nan_blocks: vec![20],
+        ..Case::new(Shape::RatedBlocks, 51_200.0)
+    };
+    let (code, stdout, stderr) =
+        run_edited(&case, |a| set_option(a, "--max-speed-variation", "0.001"));
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 2, "{stderr}");
+    assert!(
+        lines[0].starts_with("gearnoise: warning: /rig/accel:accel_px: 512 non-finite samples"),
+        "{stderr}"
+    );
+    assert!(
+        lines[1].starts_with("gearnoise: error: speed: too unsteady"),
+        "{stderr}"
+    );
+}
+
+/// Undefined numbers of the text report read `n/a`, never NaN: the
+/// correlation without alignment (--max-delay 0) and the track correlation
+/// of a single window (the run holds two, one with a gap at its end).
+#[test]
+fn the_text_report_prints_no_nan() {
+    use super::known::{Case, Shape};
+    let case = Case {
+        windows: 2,
+        delay: 0.0,
+        ..Case::new(Shape::RatedBlocks, 51_200.0)
+    };
+    let (code, stdout, stderr) = run_edited(&case, |a| {
+        a.retain(|x| x != "--json");
+        set_option(a, "--max-delay", "0");
+    });
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(!stdout.to_lowercase().contains("nan"), "{stdout}");
+    assert!(stdout.contains("not estimated: --max-delay 0"), "{stdout}");
+    let h1 = stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("1 "))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(h1.contains("n/a"), "track correlation of one window: {h1}");
+}
+
+/// Stamped blocks whose `header.stamp`s are spaced for another rate than
+/// their own `sample_rate_hz` (51.2 kHz stamps, blocks claiming 50 kHz): a
+/// one-line warning with the count of blocks and their time span, also when
+/// the comparison then fails.
+#[test]
+fn blocks_stamped_for_another_rate_than_they_claim_are_warned_about() {
+    use super::known::{Case, Shape};
+    let case = Case {
+        claimed_rate_hz: Some(50_000.0),
+        ..Case::new(Shape::RatedBlocks, 51_200.0)
+    };
+    let (_, _, stderr) = run_edited(&case, |_| {});
+    let line = warning_with(&stderr, "the stamps are spaced for");
+    assert!(
+        line.contains(" messages in 1767225600.")
+            && line.contains(
+                "the stamps are spaced for 51200.0 Hz, the blocks' sample_rate_hz says 50000 Hz"
+            ),
+        "{line}"
+    );
+    assert!(measured_warning_count(line) > 40, "{line}");
+}

@@ -78,6 +78,8 @@ pub struct Case {
     pub repeated: Vec<usize>,
     /// A measured block recorded after the next one.
     pub swapped: Option<usize>,
+    /// The `sample_rate_hz` the measured rated blocks claim (None: `fs`).
+    pub claimed_rate_hz: Option<f64>,
 }
 
 /// Pinion teeth of the preset.
@@ -106,6 +108,7 @@ impl Case {
             nan_blocks: Vec::new(),
             repeated: Vec::new(),
             swapped: None,
+            claimed_rate_hz: None,
         }
     }
 
@@ -312,6 +315,7 @@ impl Case {
                     Shape::RatedBlocks => {
                         let msg = VibrationBlock {
                             accel_px: measured.clone(),
+                            sample_rate_hz: self.claimed_rate_hz.unwrap_or(self.fs),
                             ..predicted.clone()
                         };
                         out.push((received, meas_t, to_cdr_payload(&msg).unwrap()));
