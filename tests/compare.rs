@@ -11,6 +11,8 @@ mod common;
 mod epoch;
 #[path = "compare/extract.rs"]
 mod extract;
+#[path = "compare/hour.rs"]
+mod hour;
 #[path = "compare/known.rs"]
 mod known;
 #[path = "compare/known_answers.rs"]

@@ -216,6 +216,14 @@ fn refined_period(pieces: &[(i64, Option<f64>, usize, usize)], median: f64) -> f
     period
 }
 
+/// The sample index (whole, as f64) of the stamp `t_ns` in a signal at `fs`
+/// Hz whose sample 0 is at `t0_ns`: the integer ns difference, converted
+/// once and rounded (exact for any stamp within half a sample of the grid
+/// while the difference stays below 2^53 ns, 104 days).
+pub fn sample_index(t_ns: i64, t0_ns: i64, fs: f64) -> f64 {
+    (t_ns.saturating_sub(t0_ns) as f64 * fs / 1e9).round()
+}
+
 impl RawStream {
     /// The first stamp, ns (None without samples).
     pub fn first_ns(&self) -> Option<i64> {
@@ -247,7 +255,7 @@ impl RawStream {
             }
         };
         let t0 = pieces.first().map_or(0, |p| p.0);
-        let index = |t: i64| (t.saturating_sub(t0) as f64 * fs / 1e9).round();
+        let index = |t: i64| sample_index(t, t0, fs);
         let span = index(pieces.last().map_or(t0, |p| p.0));
         let tail = pieces.last().map_or(0, |p| p.3);
         let len = if span < (1u64 << 31) as f64 {
