@@ -65,10 +65,10 @@ fn every_shape_with_integer_and_fractional_delays_and_jitter() {
 #[test]
 fn speed_in_hz_and_from_a_tacho() {
     for speed in [Speed::Hz, Speed::Tacho(1), Speed::Tacho(60)] {
-        for shape in [Shape::F64Blocks, Shape::Imu] {
+        for (k, shape) in SHAPES.into_iter().enumerate() {
             let case = Case {
                 speed,
-                delay: 1.5,
+                delay: if k % 2 == 0 { 1.5 } else { 2.0 },
                 ..Case::new(shape, 51_200.0)
             };
             check(&case, 0.01);
@@ -79,9 +79,10 @@ fn speed_in_hz_and_from_a_tacho() {
 #[test]
 fn sample_rates_from_1_khz_to_1_mhz() {
     for fs in [1_000.0, 10_000.0, 100_000.0, 1_000_000.0] {
-        for shape in [Shape::F32Blocks, Shape::RatedBlocks, Shape::AccelStamped] {
+        // Integer and fractional delays at every rate.
+        for (k, shape) in SHAPES.into_iter().enumerate() {
             let case = Case {
-                delay: 4.6,
+                delay: if k % 2 == 0 { 4.6 } else { 4.0 },
                 ..Case::new(shape, fs)
             };
             check(&case, 0.01);
@@ -91,7 +92,7 @@ fn sample_rates_from_1_khz_to_1_mhz() {
 
 #[test]
 fn dropped_blocks_and_a_publisher_restart_leave_gaps_not_errors() {
-    for shape in [Shape::F32Blocks, Shape::RatedBlocks, Shape::Imu] {
+    for shape in SHAPES {
         let case = Case {
             windows: 8,
             dropped: vec![40, 41, 95],
@@ -110,7 +111,7 @@ fn dropped_blocks_and_a_publisher_restart_leave_gaps_not_errors() {
 
 #[test]
 fn one_percent_noise_stays_within_five_hundredths_of_a_db() {
-    for shape in [Shape::F64Blocks, Shape::AccelCov] {
+    for shape in SHAPES {
         let case = Case {
             noise: 0.01,
             delay: 1.25,
