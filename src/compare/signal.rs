@@ -14,13 +14,12 @@
 //! `origin_ns` near its start (never f64 seconds of Unix time, whose ulp is
 //! 2.4e-7 s in 2026), so no rounding accumulates over blocks.
 
-use std::collections::HashMap;
-use std::path::Path;
-
-use super::blocks::{Placement, Received};
 use super::CompareError;
-use crate::recording::BagReader;
-use crate::ros::{Extractor, MsgSet, Shape};
+
+pub use super::blocks::{BlockCount, MAX_COUNT_DRIFT_NS};
+pub use super::field::{FieldReader, Piece, RATE_FIELD};
+pub use super::read::{log_time_ns, read_streams};
+pub use super::tacho::tacho_speed;
 
 /// Standard gravity, m/s² (docs/model.md §9).
 pub const G: f64 = 9.80665;
@@ -163,309 +162,6 @@ pub struct Request {
     pub sampling: Sampling,
 }
 
-/// The field a block's sample rate is read from, when the type has it.
-pub const RATE_FIELD: &str = "sample_rate_hz";
-
-/// One numeric field read out of CDR payloads of one message type, with the
-/// stamp and block sample rate that go with it (the same reading for a bag's
-/// messages and for the node's live subscription).
-#[derive(Debug, Clone)]
-pub struct FieldReader {
-    spec: StreamSpec,
-    type_name: String,
-    extractor: Extractor,
-    has_stamp: bool,
-    has_rate: bool,
-    shape: Shape,
-    scale: f64,
-    sample_rate_hz: Option<f64>,
-    scratch: Vec<Vec<f64>>,
-}
-
-/// What one message holds of a [`FieldReader`]'s field.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Piece {
-    /// `header.stamp`, ns (None when the type has no header).
-    pub stamp: Option<i64>,
-    /// Sample rate of the block, Hz (None for a scalar field).
-    pub rate: Option<f64>,
-    /// The values, already scaled.
-    pub values: Vec<f64>,
-}
-
-fn field_error(spec: &StreamSpec, reason: impl Into<String>) -> CompareError {
-    CompareError::Field {
-        stream: spec.to_string(),
-        reason: reason.into(),
-    }
-}
-
-impl FieldReader {
-    /// A reader of `req`'s field from messages of `type_name`, whose
-    /// `ros2msg` schema text is `schema_text`. `rate_hint` names where a
-    /// missing sample rate is given (an option or a parameter).
-    pub fn new(
-        type_name: &str,
-        schema_text: &str,
-        req: &Request,
-        rate_hint: &str,
-    ) -> Result<FieldReader, CompareError> {
-        let set = MsgSet::from_ros2msg_schema(type_name, schema_text)
-            .map_err(|e| field_error(&req.spec, format!("schema of {type_name}: {e}")))?;
-        let spec = set
-            .get(type_name)
-            .ok_or_else(|| field_error(&req.spec, format!("no definition of {type_name}")))?;
-        let has_stamp = spec.field("header").is_some_and(
-            |f| matches!(&f.ty.base, crate::ros::msg_schema::BaseType::Msg(t) if t.name == "Header"),
-        );
-        let has_rate = spec.field(RATE_FIELD).is_some();
-        let mut paths = vec![req.spec.field.as_str()];
-        if has_stamp {
-            paths.extend(["header.stamp.sec", "header.stamp.nanosec"]);
-        }
-        if has_rate {
-            paths.push(RATE_FIELD);
-        }
-        let extractor = Extractor::new(&set, type_name, &paths)
-            .map_err(|e| field_error(&req.spec, e.to_string()))?;
-        let shape = extractor.shapes()[0];
-        if shape == Shape::Array && !has_rate && req.sampling.sample_rate_hz.is_none() {
-            return Err(field_error(
-                &req.spec,
-                format!(
-                    "`{}` is an array and {type_name} has no `{RATE_FIELD}` field; give its sample rate ({rate_hint})",
-                    req.spec.field
-                ),
-            ));
-        }
-        Ok(FieldReader {
-            spec: req.spec.clone(),
-            type_name: type_name.to_owned(),
-            extractor,
-            has_stamp,
-            has_rate,
-            shape,
-            scale: req.scaling.scale,
-            sample_rate_hz: req.sampling.sample_rate_hz,
-            scratch: vec![Vec::new(); 4],
-        })
-    }
-
-    /// The message type read.
-    pub fn type_name(&self) -> &str {
-        &self.type_name
-    }
-
-    /// Whether the field is one value per message or a block.
-    pub fn shape(&self) -> Shape {
-        self.shape
-    }
-
-    /// Reads one CDR payload.
-    pub fn read(&mut self, payload: &[u8]) -> Result<Piece, CompareError> {
-        self.scratch.iter_mut().for_each(Vec::clear);
-        self.extractor
-            .extract(payload, &mut self.scratch)
-            .map_err(|e| field_error(&self.spec, e.to_string()))?;
-        // sec (int32) and nanosec (uint32) are exact in f64.
-        let stamp = self
-            .has_stamp
-            .then(|| self.scratch[1][0] as i64 * 1_000_000_000 + self.scratch[2][0] as i64);
-        let rate = match self.shape {
-            Shape::Scalar => None,
-            Shape::Array => {
-                let rate_slot = if self.has_stamp { 3 } else { 1 };
-                let own = self.has_rate.then(|| self.scratch[rate_slot][0]);
-                let (low, high) = super::SAMPLE_RATE_RANGE_HZ;
-                match self.sample_rate_hz.or(own) {
-                    Some(r) if (low..=high).contains(&r) => Some(r),
-                    r => {
-                        let r = r.map_or("none".into(), super::short_number);
-                        return Err(field_error(
-                            &self.spec,
-                            format!(
-                                "block {RATE_FIELD} {r} Hz; accepted a number in [{}, {}] Hz",
-                                super::short_number(low),
-                                super::short_number(high)
-                            ),
-                        ));
-                    }
-                }
-            }
-        };
-        let s = self.scale;
-        Ok(Piece {
-            stamp,
-            rate,
-            values: self.scratch[0].iter().map(|v| v * s).collect(),
-        })
-    }
-}
-
-/// A headerless block further than this from where the count of samples puts it
-/// (a gap, a restart of the publisher) restarts the count at its receive time, ns.
-pub const MAX_COUNT_DRIFT_NS: i64 = 250_000_000;
-
-/// Nanoseconds of `samples` samples at `fs` Hz, rounded.
-fn samples_ns(samples: u64, fs: f64) -> i64 {
-    (samples as f64 * 1e9 / fs).round() as i64
-}
-
-/// Where the blocks of a stream without `header.stamp` start: a block ends
-/// when it is received, and the next follows on by the count of samples
-/// (exact spacing, whatever the receive jitter) while that stays within
-/// [`MAX_COUNT_DRIFT_NS`] of its own receive time. The same rule live (the
-/// node's comparison) and offline (`compare` on the recording). Integer
-/// throughout: the start of block k is the anchor (ns) plus the samples
-/// counted since it, converted once, so nothing accumulates in rounding.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct BlockCount {
-    /// Start of the count (ns) and the rate it counts at (Hz).
-    anchor: Option<(i64, f64)>,
-    /// Samples counted since the anchor.
-    counted: u64,
-}
-
-impl BlockCount {
-    /// The start (ns) of a block of `samples` samples at `fs` Hz received at `received_ns`.
-    pub fn start(&mut self, received_ns: i64, samples: usize, fs: f64) -> i64 {
-        let n = samples as u64;
-        let duration = samples_ns(n, fs);
-        if let Some((anchor, rate)) = self.anchor {
-            let start = anchor.saturating_add(samples_ns(self.counted, fs));
-            let drift = start.saturating_add(duration).abs_diff(received_ns);
-            if rate == fs && drift <= MAX_COUNT_DRIFT_NS as u64 {
-                self.counted += n;
-                return start;
-            }
-        }
-        let start = received_ns.saturating_sub(duration);
-        self.anchor = Some((start, fs));
-        self.counted = n;
-        start
-    }
-}
-
-/// A warning for headerless blocks `received` as `placed` when blocks were
-/// lost, the count restarted, or the samples arrived at a rate more than
-/// [`super::quality::RATE_TOLERANCE`] off their given one.
-fn headerless_note(name: &str, received: &[Received], placed: &Placement) -> Option<String> {
-    let (first, last) = (received.first()?, received.last()?);
-    let (t0, t1) = (first.received_ns, last.received_ns);
-    let samples: usize = received.iter().skip(1).map(|r| r.samples).sum();
-    let arrived_hz = samples as f64 * 1e9 / (t1 - t0).max(1) as f64;
-    let off = (arrived_hz / first.fs - 1.0).abs() > super::quality::RATE_TOLERANCE;
-    (placed.lost_blocks > 0 || placed.restarts > 0 || (off && received.len() > 10)).then(|| {
-        format!(
-            "{name}: {} headerless blocks lost (gaps), {} restarts of the count, samples arriving at {arrived_hz:.1} Hz for a given {} Hz, in {:.3}–{:.3} s (lost blocks, a publisher restart or a wrong rate)",
-            placed.lost_blocks,
-            placed.restarts,
-            first.fs,
-            t0 as f64 * 1e-9,
-            t1 as f64 * 1e-9
-        )
-    })
-}
-
-/// A log time (ns, unsigned) as signed ns; past 2262 it saturates.
-pub fn log_time_ns(log_time: u64) -> i64 {
-    i64::try_from(log_time).unwrap_or(i64::MAX)
-}
-
-/// Reads every requested stream in one pass over the bag at `path`.
-pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>, CompareError> {
-    let reader = BagReader::open(path).map_err(CompareError::Bag)?;
-    let mut jobs: HashMap<String, Vec<(usize, FieldReader)>> = HashMap::new();
-    for (slot, req) in requests.iter().enumerate() {
-        let topic = reader
-            .topics()
-            .iter()
-            .find(|t| t.topic == req.spec.topic)
-            .ok_or_else(|| {
-                let names: Vec<&str> = reader.topics().iter().map(|t| t.topic.as_str()).collect();
-                CompareError::Topic {
-                    stream: req.spec.to_string(),
-                    reason: format!(
-                        "no topic {} in {}; it has: {}",
-                        req.spec.topic,
-                        path.display(),
-                        names.join(", ")
-                    ),
-                }
-            })?;
-        let field = FieldReader::new(
-            &topic.type_name,
-            &topic.schema_text,
-            req,
-            "--sample-rate, --predicted-sample-rate or --tacho-sample-rate",
-        )?;
-        jobs.entry(topic.topic.clone())
-            .or_default()
-            .push((slot, field));
-    }
-    let mut out: Vec<RawStream> = requests
-        .iter()
-        .map(|r| RawStream {
-            name: r.spec.to_string(),
-            ..RawStream::default()
-        })
-        .collect();
-    // Headerless blocks per stream: (piece index, as received), placed at the end.
-    let mut headerless: Vec<Vec<(usize, Received)>> = vec![Vec::new(); requests.len()];
-    for msg in reader.messages() {
-        let msg = msg.map_err(CompareError::Bag)?;
-        let Some(topic_jobs) = jobs.get_mut(&msg.topic.topic) else {
-            continue;
-        };
-        for (slot, field) in topic_jobs.iter_mut() {
-            let piece = field.read(&msg.data)?;
-            let received = log_time_ns(msg.log_time);
-            let stamp = match (piece.stamp, piece.rate) {
-                (Some(s), _) => s,
-                (None, Some(fs)) => {
-                    headerless[*slot].push((
-                        out[*slot].pieces.len(),
-                        Received {
-                            received_ns: received,
-                            samples: piece.values.len(),
-                            fs,
-                        },
-                    ));
-                    received
-                }
-                (None, None) => received,
-            };
-            let stream = &mut out[*slot];
-            let start = stream.values.len();
-            stream.values.extend_from_slice(&piece.values);
-            stream
-                .pieces
-                .push((stamp, piece.rate, start, piece.values.len()));
-        }
-    }
-    for (stream, blocks) in out.iter_mut().zip(&headerless) {
-        let received: Vec<Received> = blocks.iter().map(|b| b.1).collect();
-        let placed = super::blocks::place(&received);
-        for ((piece, _), start) in blocks.iter().zip(&placed.starts) {
-            stream.pieces[*piece].0 = *start;
-        }
-        stream.lost_blocks = placed.lost_blocks;
-        stream.restarts = placed.restarts;
-        stream
-            .notes
-            .extend(headerless_note(&stream.name, &received, &placed));
-    }
-    for (stream, req) in out.iter().zip(requests) {
-        if stream.values.is_empty() {
-            return Err(CompareError::Topic {
-                stream: req.spec.to_string(),
-                reason: "the topic has no samples".into(),
-            });
-        }
-    }
-    Ok(out)
-}
-
 /// Longest run of missing samples of a scalar stream filled by linear
 /// interpolation (stamp jitter leaves single empty slots); longer gaps stay NaN.
 pub const MAX_FILLED_GAP: usize = 2;
@@ -520,6 +216,14 @@ fn refined_period(pieces: &[(i64, Option<f64>, usize, usize)], median: f64) -> f
     period
 }
 
+/// The sample index (whole, as f64) of the stamp `t_ns` in a signal at `fs`
+/// Hz whose sample 0 is at `t0_ns`: the integer ns difference, converted
+/// once and rounded (exact for any stamp within half a sample of the grid
+/// while the difference stays below 2^53 ns, 104 days).
+pub fn sample_index(t_ns: i64, t0_ns: i64, fs: f64) -> f64 {
+    (t_ns.saturating_sub(t0_ns) as f64 * fs / 1e9).round()
+}
+
 impl RawStream {
     /// The first stamp, ns (None without samples).
     pub fn first_ns(&self) -> Option<i64> {
@@ -551,7 +255,7 @@ impl RawStream {
             }
         };
         let t0 = pieces.first().map_or(0, |p| p.0);
-        let index = |t: i64| (t.saturating_sub(t0) as f64 * fs / 1e9).round();
+        let index = |t: i64| sample_index(t, t0, fs);
         let span = index(pieces.last().map_or(t0, |p| p.0));
         let tail = pieces.last().map_or(0, |p| p.3);
         let len = if span < (1u64 << 31) as f64 {
@@ -576,13 +280,23 @@ impl RawStream {
             (fs, t0, len),
             index,
         )?;
+        let option = match given {
+            Some(_) => "--sample-rate",
+            None => "the blocks' sample_rate_hz",
+        };
         if let (Some(given), None) = (given, block_rate) {
-            let from_stamps = stamp_rate(&pieces);
-            let option = "--sample-rate";
-            warnings.extend(
-                from_stamps
-                    .and_then(|r| super::quality::rate_warning(&self.name, given, r, option)),
-            );
+            let mut span = super::quality::Tally::default();
+            for p in &pieces {
+                span.add(1, p.0, p.0);
+            }
+            warnings
+                .extend(stamp_rate(&pieces).and_then(|r| {
+                    super::quality::rate_warning(&self.name, given, r, option, span)
+                }));
+        } else if block_rate.is_some() {
+            warnings.extend(super::quality::block_rate_warning(
+                &self.name, &pieces, fs, option,
+            ));
         }
         warnings.extend(self.notes.iter().cloned());
         if block_rate.is_none() {
@@ -616,53 +330,4 @@ impl RawStream {
             values: points.iter().map(|p| p.1).collect(),
         }
     }
-}
-
-/// The pinion speed (rpm) from a tacho signal with `pulses_per_rev` pulses
-/// per pinion revolution: rising crossings of the level half-way between the
-/// signal's 1st and 99th percentile, timed by linear interpolation; the speed
-/// of each interval between pulses is stamped at its middle.
-pub fn tacho_speed(signal: &Signal, pulses_per_rev: f64) -> Result<Track, CompareError> {
-    let mut finite: Vec<f64> = signal
-        .samples
-        .iter()
-        .copied()
-        .filter(|v| v.is_finite())
-        .collect();
-    finite.sort_by(f64::total_cmp);
-    let pick = |q: f64| {
-        finite
-            .get(((finite.len().max(1) - 1) as f64 * q) as usize)
-            .copied()
-    };
-    let (Some(lo), Some(hi)) = (pick(0.01), pick(0.99)) else {
-        return Err(CompareError::Speed(format!(
-            "{}: the tacho signal is empty",
-            signal.name
-        )));
-    };
-    let level = 0.5 * (lo + hi);
-    let mut edges = Vec::new();
-    for (i, w) in signal.samples.windows(2).enumerate() {
-        if w[0] < level && w[1] >= level {
-            let frac = (level - w[0]) / (w[1] - w[0]);
-            edges.push(signal.t0 + (i as f64 + frac) / signal.fs);
-        }
-    }
-    if edges.len() < 3 || hi <= lo {
-        return Err(CompareError::Speed(format!(
-            "{}: {} pulse(s) found (level {level:.3}); accepted a pulse train with at least 3 rising edges",
-            signal.name,
-            edges.len()
-        )));
-    }
-    let (times, values) = edges
-        .windows(2)
-        .map(|e| (0.5 * (e[0] + e[1]), 60.0 / (pulses_per_rev * (e[1] - e[0]))))
-        .unzip();
-    Ok(Track {
-        name: signal.name.clone(),
-        times,
-        values,
-    })
 }
