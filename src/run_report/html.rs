@@ -119,11 +119,11 @@ fn header(out: &mut String, r: &RunReport, bag: &str) {
             "replayed: the model run on the bag's inputs (no harmonic reports recorded)".into()
         }
     };
-    let _ = write!(
+    let _ = writeln!(
         out,
         "<h1 id=\"summary\">gearnoise report: <code>{bag}</code></h1>\
          <p>{:.3} s of log time, {messages} messages on {} topics; pinion speed {speeds}; \
-         levels {source}; parameters {}. gearnoise {}.</p>\n",
+         levels {source}; parameters {}. gearnoise {}.</p>",
         run.duration_s,
         run.topics.len(),
         esc(&r.param_source),
