@@ -34,6 +34,9 @@ pub const N: usize = 2 * DOF;
 /// Rows of a dense-output block: two node states and two accelerations.
 pub const HERMITE_ROWS: usize = 2 * N + 2 * DOF;
 
+/// Rows of a node record: the state, z̈ leaving the node and z̈ arriving at it.
+pub const NODE_ROWS: usize = N + 2 * DOF;
+
 /// One-cycle propagator of a linear gear model at a fixed operating point.
 #[derive(Debug, Clone)]
 pub struct CycleTable {
@@ -52,12 +55,13 @@ pub struct CycleTable {
     /// (s, j) at `s·cols + j` is column j of the map to node s
     /// (s = 0..=steps.len(); node s is the start of step s).
     maps: Vec<[f64; N]>,
-    /// Dense-output blocks of a table built `dense` (which then keeps no
-    /// `maps`), step-major: entry (s, j) at `s·cols + j` is column j of the
-    /// map z → [x at node s, x at node s+1, z̈ at the start of step s, z̈ at
-    /// its end] (30 rows), so one product gives everything the cubic Hermite
-    /// interpolation inside step s needs.
-    hermite: Vec<[f64; HERMITE_ROWS]>,
+    /// Node records of a table built `dense` (which then keeps no `maps`),
+    /// node-major: entry (s, j) at `s·cols + j` is column j of the map
+    /// z → [x at node s, z̈ leaving it, z̈ arriving at it] (20 rows), so
+    /// the records of nodes s and s+1 give everything the cubic Hermite
+    /// interpolation inside step s needs (each node stored once: a third less
+    /// memory to write per build than per-step blocks).
+    hermite: Vec<[f64; NODE_ROWS]>,
     /// locate() buckets: `buckets[b]` is the step holding τ̄ = b / buckets.len().
     buckets: Vec<u32>,
 }
@@ -117,24 +121,18 @@ impl CycleTable {
         hermite.clear();
         buckets.clear();
         if dense {
-            hermite.reserve_exact(count * cols);
+            hermite.reserve_exact((count + 1) * cols);
         } else {
             maps.reserve_exact((count + 1) * cols);
-            maps.extend((0..cols).map(|j| {
-                let mut m = [0.0; N];
-                if j < N {
-                    m[j] = 1.0;
-                }
-                m
-            }));
         }
-        step_columns(grid, omega_p, mesh_frequency, |blocks| {
+        // (Node 0's records hold the identity [I | 0].)
+        step_columns(grid, omega_p, mesh_frequency, |records| {
             if dense {
-                hermite.extend_from_slice(blocks);
+                hermite.extend_from_slice(records);
             } else {
-                maps.extend(blocks.iter().map(|b| {
+                maps.extend(records.iter().map(|b| {
                     let mut x = [0.0; N];
-                    x.copy_from_slice(&b[N..2 * N]);
+                    x.copy_from_slice(&b[..N]);
                     x
                 }));
             }
@@ -197,10 +195,24 @@ impl CycleTable {
     /// whose augmented vector is `z` (only for tables built `dense`).
     #[inline]
     pub fn hermite_at(&self, step: usize, z: &[f64]) -> [f64; HERMITE_ROWS] {
-        let base = step * self.cols;
+        let (at, next) = (step * self.cols, (step + 1) * self.cols);
+        let here = &self.hermite[at..at + self.cols];
+        let there = &self.hermite[next..next + self.cols];
         let mut out = [0.0; HERMITE_ROWS];
-        for (col, &zj) in self.hermite[base..base + self.cols].iter().zip(z) {
-            for (o, c) in out.iter_mut().zip(col) {
+        for ((a, b), &zj) in here.iter().zip(there).zip(z) {
+            let (x0, x1) = out.split_at_mut(N);
+            let (x1, acc) = x1.split_at_mut(N);
+            let (a0, a1) = acc.split_at_mut(DOF);
+            for (o, c) in x0.iter_mut().zip(&a[..N]) {
+                *o += c * zj;
+            }
+            for (o, c) in x1.iter_mut().zip(&b[..N]) {
+                *o += c * zj;
+            }
+            for (o, c) in a0.iter_mut().zip(&a[N..N + DOF]) {
+                *o += c * zj;
+            }
+            for (o, c) in a1.iter_mut().zip(&b[N + DOF..]) {
                 *o += c * zj;
             }
         }
@@ -213,12 +225,7 @@ impl CycleTable {
         if self.hermite.is_empty() {
             return &self.maps[node * self.cols + j];
         }
-        let (block, rows) = if node < self.steps.len() {
-            (node, 0)
-        } else {
-            (node - 1, N)
-        };
-        (&self.hermite[block * self.cols + j][rows..rows + N])
+        (&self.hermite[node * self.cols + j][..N])
             .try_into()
             .expect("N rows")
     }

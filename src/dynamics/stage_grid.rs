@@ -19,7 +19,7 @@ use std::sync::Arc;
 use super::coefficients::MeshCoefficients;
 use super::equations::{motion, State, DOF, XI, X_G, X_P, Y_G, Y_P};
 use super::grid::{cycle_events, period_steps, Step};
-use super::propagator::{HERMITE_ROWS, N};
+use super::propagator::{N, NODE_ROWS};
 use super::system::GearSystem;
 use super::tooth_basis::ToothBasis;
 
@@ -270,31 +270,32 @@ impl Oscillator {
         }
     }
 
-    /// Its part of a dense-output block [x start, x end, z̈ start, z̈ end].
-    fn write(&self, end: &Oscillator, block: &mut [f64; HERMITE_ROWS]) {
-        *block = [0.0; HERMITE_ROWS];
+    /// Its entries of a node record [x, z̈ leaving, z̈ arriving] (the others
+    /// stay zero; z̈ is continuous here).
+    fn write(&self, record: &mut [f64; NODE_ROWS]) {
         let r = self.row;
-        block[r] = self.z;
-        block[DOF + r] = self.rate;
-        block[N + r] = end.z;
-        block[N + DOF + r] = end.rate;
-        block[2 * N + r] = self.acc;
-        block[2 * N + DOF + r] = end.acc;
+        record[r] = self.z;
+        record[DOF + r] = self.rate;
+        record[N + r] = self.acc;
+        record[N + DOF + r] = self.acc;
     }
 }
 
 /// RK4 on the grid of a [`StageGrid`] at pinion speed Ω_p, every column of
 /// z at once: the unit columns [I | 0] (the transition) and the forced
 /// columns [0 | 1] (the mesh-periodic response and one per basis term).
-/// After each step, `record` gets per column j of z the block [x at the
-/// step's start, x at its end, z̈ at its start, z̈ at its end].
+/// At every node s = 0..=steps (node s is the start of step s), `record`
+/// gets per column j of z the node record [x at the node, z̈ leaving it (at
+/// the start of step s), z̈ arriving (at the end of step s − 1)]; the z̈ rows
+/// differ where a segment starts; the absent ones (leaving the last node,
+/// arriving at node 0) are not used.
 pub(super) fn step_columns(
     grid: &StageGrid,
     omega_p: f64,
     mesh_frequency: f64,
-    mut record: impl FnMut(&[[f64; HERMITE_ROWS]]),
+    mut record: impl FnMut(&[[f64; NODE_ROWS]]),
 ) {
-    let record: &mut dyn FnMut(&[[f64; HERMITE_ROWS]]) = &mut record;
+    let record: &mut dyn FnMut(&[[f64; NODE_ROWS]]) = &mut record;
     let f = omega_p / grid.omega_eval;
     // Six unit columns of ξ, x_p, x_g and the forced ones, at most
     // 6 + 1 + 4 slots × 2 surfaces × 2 = 23.
@@ -315,7 +316,7 @@ fn step_padded<const C: usize>(
     grid: &StageGrid,
     rate_scale: f64,
     mesh_frequency: f64,
-    record: &mut dyn FnMut(&[[f64; HERMITE_ROWS]]),
+    record: &mut dyn FnMut(&[[f64; NODE_ROWS]]),
 ) {
     let forced = grid.forced;
     let cols = N + forced;
@@ -343,9 +344,28 @@ fn step_padded<const C: usize>(
             acc: Oscillator::acc_of(grid, row, z, rate),
         }
     });
-    let mut blocks = vec![[0.0; HERMITE_ROWS]; cols];
+    // (The y columns' records are zero but for the entries they write.)
+    let mut records = vec![[0.0; NODE_ROWS]; cols];
     let mut phi = [[[0.0; C]; DOF]; 3];
     let mut a_end = [[0.0; C]; DOF];
+    let write = |records: &mut [[f64; NODE_ROWS]],
+                 x: &Columns<C>,
+                 leaving: &[Row<C>; DOF],
+                 arriving: &[Row<C>; DOF],
+                 ys: &[Oscillator; 4]| {
+        for (i, &j) in full.iter().enumerate() {
+            let b = &mut records[j];
+            for r in 0..DOF {
+                b[r] = x.pos[r][i];
+                b[DOF + r] = x.vel[r][i];
+                b[N + r] = leaving[r][i];
+                b[N + DOF + r] = arriving[r][i];
+            }
+        }
+        for (y, &j) in ys.iter().zip(&Y_COLUMNS) {
+            y.write(&mut records[j]);
+        }
+    };
     for s in 0..grid.steps.len() {
         let step = grid.steps[s];
         for (q, phi) in phi.iter_mut().enumerate() {
@@ -380,24 +400,14 @@ fn step_padded<const C: usize>(
                     x.vel[r][j] + h / 6.0 * (a1[r][j] + 2.0 * a2[r][j] + 2.0 * a3[r][j] + a4[r][j]);
             }
         }
+        write(&mut records, &x, &a1, &a_end, &ys);
+        record(&records);
         a_end = column_acc(grid, &rows[2], &phi[2], &next.pos, &next.vel);
-        for (i, &j) in full.iter().enumerate() {
-            let b = &mut blocks[j];
-            for r in 0..DOF {
-                b[r] = x.pos[r][i];
-                b[DOF + r] = x.vel[r][i];
-                b[N + r] = next.pos[r][i];
-                b[N + DOF + r] = next.vel[r][i];
-                b[2 * N + r] = a1[r][i];
-                b[2 * N + DOF + r] = a_end[r][i];
-            }
+        for y in ys.iter_mut() {
+            *y = y.step(grid, h);
         }
-        for (y, &j) in ys.iter_mut().zip(&Y_COLUMNS) {
-            let end = y.step(grid, h);
-            y.write(&end, &mut blocks[j]);
-            *y = end;
-        }
-        record(&blocks);
         x = next;
     }
+    write(&mut records, &x, &[[0.0; C]; DOF], &a_end, &ys);
+    record(&records);
 }
