@@ -54,16 +54,7 @@ fn the_demo_reports_every_load_step_and_is_repeatable() {
 #[test]
 fn the_demo_command_prints_a_summary_and_writes_plots() {
     let dir = tempfile::tempdir().unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearnoise"))
-        .args(["demo", "--seconds", "1.5", "--out"])
-        .arg(dir.path().join("bag"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = short_demo(dir.path());
     let text = String::from_utf8(out.stdout).unwrap();
     for needle in [
         "load step 1",
@@ -141,4 +132,62 @@ fn demos_started_together_never_share_a_bag() {
             .count() as u64;
         assert_eq!(read, reader.message_count());
     }
+}
+
+#[path = "common/svg.rs"]
+mod svg;
+
+#[allow(dead_code)]
+#[path = "common/cli.rs"]
+mod cli;
+
+/// `demo --seconds 1.5 --out DIR/bag`, asserted to succeed.
+fn short_demo(dir: &std::path::Path) -> std::process::Output {
+    let bag = dir.join("bag");
+    cli::succeeded(&["demo", "--seconds", "1.5", "--out", bag.to_str().unwrap()])
+}
+
+/// The demo's SPL-vs-rpm charts: every torque step is labelled (the first at
+/// the start), the surface-change label says what changed, the levels fill
+/// the y axis, windows that straddle a torque step are shown apart (grey
+/// circles with a legend entry), and the frame reads cleanly.
+#[test]
+fn the_demo_charts_label_every_event_and_set_mixed_windows_apart() {
+    use svg::{y_fill, Faults, Svg};
+    let mut f = Faults::default();
+    let dir = tempfile::tempdir().unwrap();
+    short_demo(dir.path());
+    for name in ["spl_l_px_vs_rpm", "spl_l_py_vs_rpm"] {
+        let path = dir.path().join(format!("bag/plots/{name}.svg"));
+        f.frame(&path);
+        let chart = Svg::read(&path);
+        for label in ["22.6 N·m", "45.2 N·m", "90.4 N·m"] {
+            f.check(chart.text(label).is_some(), || {
+                format!("{name}: no label {label}")
+            });
+        }
+        let undulation = chart.text("undulation").expect("the surface change");
+        f.check(
+            undulation.text.contains("1 µm") && undulation.text.contains("harmonic 2"),
+            || format!("{name}: {:?} does not say what changed", undulation.text),
+        );
+        let fill = y_fill(&chart, 3);
+        f.check(fill > 0.8, || {
+            format!("{name}: levels span {:.0} % of the y axis", 100.0 * fill)
+        });
+        let mixed = chart.texts.iter().find(|t| t.text.contains("torque step"));
+        f.check(
+            mixed.is_some_and(|t| chart.legend_circles(&t.text) == 1),
+            || format!("{name}: no legend entry for the mixed-torque windows"),
+        );
+        let grey_rings = chart
+            .circles
+            .iter()
+            .filter(|c| !c.filled && c.rgb.0 == c.rgb.1 && c.rgb.1 == c.rgb.2)
+            .count();
+        f.check(grey_rings > 1, || {
+            format!("{name}: {grey_rings} grey circles")
+        });
+    }
+    f.finish();
 }

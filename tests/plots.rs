@@ -289,3 +289,159 @@ fn markers_label_events_inside_the_x_range() {
             > plain.matches("<line").count() + plain.matches("<polyline").count()
     );
 }
+
+#[path = "common/svg.rs"]
+mod svg;
+
+#[allow(dead_code)]
+#[path = "common/cli.rs"]
+mod cli;
+
+/// `compare bags/compare_demo --plots DIR --json`: the report and the folder.
+fn compare_plots() -> (serde_json::Value, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let args = format!(
+        "compare bags/compare_demo --measured /rig/accel_pinion:data --unit g \
+         --sample-rate 25600 --json --plots {}",
+        dir.path().display()
+    );
+    let out = cli::succeeded(&args.split_whitespace().collect::<Vec<_>>());
+    (serde_json::from_slice(&out.stdout).unwrap(), dir)
+}
+
+/// The comparison's charts: the order tracks pair measured and predicted of
+/// one harmonic by hue (solid and wider under dashed, so both show where they
+/// agree), fill the y axis and say rms; the order spectrum's last mesh order
+/// is inside the frame; the difference map is diverging about 0 dB, has whole
+/// harmonic ticks and cells on the reported speed bins; every chart keeps its
+/// text clear of the border and labels units as `[unit]`.
+#[test]
+fn compare_charts_read_as_the_report_says() {
+    use svg::{hue_distance, y_fill, Faults, Svg};
+    let mut f = Faults::default();
+    let (report, dir) = compare_plots();
+    for stem in ["order_tracks", "order_spectrum", "difference_map"] {
+        f.frame(&dir.path().join(format!("{stem}.svg")));
+    }
+
+    let tracks = Svg::read(&dir.path().join("order_tracks.svg"));
+    let harmonics = report["harmonic_count"].as_u64().unwrap();
+    for n in 1..=harmonics {
+        let m = tracks.legend_sample(&format!("H{n} measured"));
+        let p = tracks.legend_sample(&format!("H{n} predicted"));
+        f.check(m.len() == 1 && p.len() >= 2, || {
+            format!("H{n}: measured not solid or predicted not dashed: {m:?} {p:?}")
+        });
+        if let (Some(m), Some(p)) = (m.first(), p.first()) {
+            let d = hue_distance(m.rgb, p.rgb);
+            f.check(d < 8.0, || {
+                format!("H{n}: hues {:?} and {:?} differ by {d:.0}°", m.rgb, p.rgb)
+            });
+            f.check(m.width > p.width, || {
+                format!(
+                    "H{n}: measured {} px hidden under predicted {} px",
+                    m.width, p.width
+                )
+            });
+        }
+    }
+    let fill = y_fill(&tracks, 3);
+    f.check(fill > 0.8, || {
+        format!("order tracks span {:.0} % of the y axis", 100.0 * fill)
+    });
+    let y_label = tracks.texts.iter().find(|t| t.rotated).expect("a y label");
+    f.check(y_label.text.contains("rms"), || {
+        format!("y label {:?} does not say rms", y_label.text)
+    });
+
+    let spectrum = Svg::read(&dir.path().join("order_spectrum.svg"));
+    let (_, _, right, _) = spectrum.plot_area();
+    let last = spectrum
+        .strokes
+        .iter()
+        .filter(|s| s.points.len() > 20)
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .fold(f64::NEG_INFINITY, f64::max);
+    f.check(last < right - 10.0, || {
+        format!("order spectrum: last order at x = {last}, frame at {right}")
+    });
+
+    let map = Svg::read(&dir.path().join("difference_map.svg"));
+    let title = map.text("Measured").expect("the title");
+    f.check(title.y0 >= 8.0, || {
+        format!("difference map: title top at {} px", title.y0)
+    });
+    let (x0, y0, x1, y1) = map.plot_area();
+    let numbers = map.numbers();
+    let harmonic_ticks: Vec<f64> = numbers
+        .iter()
+        .filter(|(t, _)| t.anchor == "end" && t.x1 <= x0 + 2.0)
+        .map(|&(_, v)| v)
+        .collect();
+    f.check(
+        !harmonic_ticks.is_empty() && harmonic_ticks.iter().all(|v| v.fract() == 0.0),
+        || format!("difference map: harmonic ticks {harmonic_ticks:?}"),
+    );
+    // Colour bar: the slice at 0 dB (from its tick labels) is neutral.
+    let bar_ticks: Vec<(f64, f64)> = numbers
+        .iter()
+        .filter(|(t, _)| t.x0 > x1 + 20.0)
+        .map(|(t, v)| (*v, t.centre().1))
+        .collect();
+    assert!(bar_ticks.len() >= 2, "{bar_ticks:?}");
+    let (a, b) = (bar_ticks[0], bar_ticks[bar_ticks.len() - 1]);
+    let zero_y = a.1 + (0.0 - a.0) * (b.1 - a.1) / (b.0 - a.0);
+    let slice = map
+        .rects
+        .iter()
+        .filter(|r| r.x > x1 + 20.0 && r.fill.is_some())
+        .find(|r| (r.y..=r.y + r.h).contains(&zero_y));
+    let neutral = slice
+        .and_then(|s| s.fill)
+        .is_some_and(|(r, g, b)| r.max(g).max(b) - r.min(g).min(b) < 12 && r.min(g).min(b) > 225);
+    f.check(neutral, || {
+        format!(
+            "difference map: 0 dB is drawn as {:?}",
+            slice.map(|s| s.fill)
+        )
+    });
+    // Cells: their left and right edges are speed-bin edges of the report.
+    let x_ticks: Vec<(f64, f64)> = numbers
+        .iter()
+        .filter(|(t, _)| t.anchor == "middle" && t.y0 >= y1)
+        .map(|(t, v)| (t.centre().0, *v))
+        .collect();
+    let ((p0, v0), (p1, v1)) = (x_ticks[0], x_ticks[x_ticks.len() - 1]);
+    let rpm = |px: f64| v0 + (px - p0) * (v1 - v0) / (p1 - p0);
+    let width = report["bins"]["speed_rpm"].as_f64().unwrap();
+    let edges: Vec<f64> = report["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|s| {
+            [
+                s["speed_rpm"][0].as_f64().unwrap(),
+                s["speed_rpm"][1].as_f64().unwrap(),
+            ]
+        })
+        .collect();
+    let cells: Vec<_> = map
+        .rects
+        .iter()
+        .filter(|r| {
+            r.x >= x0 - 1.0 && r.x + r.w <= x1 + 1.0 && r.y >= y0 - 1.0 && r.y + r.h <= y1 + 1.0
+        })
+        .filter(|r| r.fill.is_some_and(|f| f != (255, 255, 255)) && r.w > 2.0)
+        .collect();
+    assert!(!cells.is_empty());
+    let off: Vec<f64> = cells
+        .iter()
+        .flat_map(|c| [c.x, c.x + c.w])
+        .map(rpm)
+        .filter(|v| !edges.iter().any(|e| (e - v).abs() < 0.03 * width))
+        .collect();
+    f.check(off.is_empty(), || {
+        format!("difference map: cell edges at {off:.0?} rpm are not bin edges of {edges:?}")
+    });
+    f.finish();
+}

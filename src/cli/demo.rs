@@ -7,7 +7,7 @@ use clap::Args;
 
 use super::ConfigArgs;
 use crate::demo::{rig_inputs, run_demo_until, DemoRun, RunUp, DEMO_EPOCH_NS};
-use crate::plots::{line_chart_marked, Marker, Series};
+use crate::plots::{LineChart, Marker, Series, Style};
 use crate::ros::node::outputs::OutputPublisher;
 use crate::ros::node::DdsEnv;
 use crate::session::record::SessionRecorder;
@@ -223,36 +223,55 @@ fn summary(rig: &RunUp, run: &DemoRun) -> String {
     s
 }
 
+/// Whether a report's order-tracking window straddles a torque step: its
+/// start (stamp − revolutions at its mean speed) is in another step than its end.
+fn mixed_torque(rig: &RunUp, report: &crate::ros::messages::HarmonicSpl) -> bool {
+    let end = (report.header.stamp.as_nanos() as u64).saturating_sub(DEMO_EPOCH_NS) as f64 * 1e-9;
+    let length = f64::from(report.revolutions) * 60.0 / report.speed_rpm.max(1e-9);
+    rig.step_at(end - length) != rig.step_at(end)
+}
+
+/// SPL per harmonic vs rpm (`spl_l_px_vs_rpm`, `spl_l_py_vs_rpm`) with the rig's
+/// events marked; windows that straddle a torque step are left out of the
+/// lines and drawn as grey circles.
 fn plots(run: &DemoRun, rig: &RunUp, out: &std::path::Path) -> crate::Result<Vec<PathBuf>> {
     let harmonics = run.reports.first().map_or(0, |(_, r)| r.harmonics.len());
+    let speed = crate::config::registry::axis_label("operating.speed_rpm");
     let mut written = Vec::new();
-    for (axis, name) in [(0, "l_px"), (1, "l_py")] {
-        let series: Vec<Series> = (0..harmonics)
-            .map(|i| Series {
-                name: format!("harmonic {}", i + 1),
-                points: run
-                    .reports
-                    .iter()
-                    .filter_map(|(_, r)| {
-                        let h = r.harmonics.get(i)?;
-                        let db = level(if axis == 0 { h.spl_px_db } else { h.spl_py_db })?;
-                        Some((r.speed_rpm, db))
-                    })
-                    .collect(),
-            })
-            .collect();
-        let title = format!(
-            "Demo run-up: {} per mesh harmonic",
-            if axis == 0 { "L_px" } else { "L_py" }
+    for (axis, name) in [(0, "L_px"), (1, "L_py")] {
+        // The windows of one kind; the others are gaps (NaN breaks a line).
+        let points = |i: usize, mixed: bool| -> Vec<(f64, f64)> {
+            run.reports
+                .iter()
+                .filter_map(|(_, r)| {
+                    let h = r.harmonics.get(i)?;
+                    let db = level(if axis == 0 { h.spl_px_db } else { h.spl_py_db })?;
+                    let keep = mixed_torque(rig, r) == mixed;
+                    Some((r.speed_rpm, if keep { db } else { f64::NAN }))
+                })
+                .collect()
+        };
+        let mut chart = LineChart::new(
+            &format!("Demo run-up: {name} per mesh harmonic"),
+            &speed,
+            &format!("{name} [dB re 20 µPa]"),
         );
-        written.extend(line_chart_marked(
-            out.join(format!("spl_{name}_vs_rpm")),
-            &title,
-            "pinion speed [rpm]",
-            "SPL [dB re 20 µPa]",
-            &series,
-            &rig_events(rig),
-        )?);
+        for i in 0..harmonics {
+            chart = chart.line(
+                Series::new(format!("harmonic {}", i + 1), points(i, false)),
+                Style::solid(i),
+            );
+        }
+        let mixed: Vec<(f64, f64)> = (0..harmonics).flat_map(|i| points(i, true)).collect();
+        if !mixed.is_empty() {
+            chart = chart.points(Series::new("window spans a torque step", mixed), None);
+        }
+        written.extend(
+            chart
+                .markers(&rig_events(rig))
+                .x_from(rig.start_rpm)
+                .render(out.join(format!("spl_{}_vs_rpm", name.to_lowercase())))?,
+        );
     }
     Ok(written)
 }
@@ -280,12 +299,12 @@ fn new_demo_dir(stamp: &str) -> crate::Result<PathBuf> {
     ))
 }
 
-/// The rig's events on the rpm axis: each torque step after the first and
-/// the surface change, so that their jumps in the levels are not read as
-/// resonances.
+/// The rig's events on the rpm axis: each torque step (the first at the
+/// start) and the surface change with what it changed, so that their jumps in
+/// the levels are not read as resonances.
 fn rig_events(rig: &RunUp) -> Vec<Marker> {
     let steps = rig.torque_steps_nm.len();
-    let mut events: Vec<Marker> = (1..steps)
+    let mut events: Vec<Marker> = (0..steps)
         .map(|k| {
             let t = rig.duration_s * k as f64 / steps as f64;
             Marker {
@@ -294,9 +313,13 @@ fn rig_events(rig: &RunUp) -> Vec<Marker> {
             }
         })
         .collect();
+    let p = rig.changed_profile(Default::default());
     events.push(Marker {
         x: rig.drive_at(rig.profile_change_s).0,
-        label: "undulation".into(),
+        label: format!(
+            "pinion undulation {} µm at harmonic {}",
+            p.amplitude_um, p.harmonic
+        ),
     });
     events.sort_by(|a, b| a.x.total_cmp(&b.x));
     events

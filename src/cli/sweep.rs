@@ -19,8 +19,8 @@ use crate::plots::{campbell, heat_map, line_chart, waterfall, RpmSpectrum, Serie
 /// The speed parameter that adds a waterfall and a Campbell diagram.
 const SPEED: &str = "operating.speed_rpm";
 
-/// Most spectra drawn in one waterfall (evenly spaced over the swept speeds).
-const WATERFALL_SPECTRA: usize = 12;
+/// Most speed steps drawn in one waterfall (evenly spaced over the swept speeds).
+const WATERFALL_STEPS: usize = 12;
 
 /// Level offset between successive spectra of the waterfall, dB.
 const WATERFALL_OFFSET_DB: f64 = 10.0;
@@ -176,12 +176,9 @@ fn table(grid: &Grid, points: &[SweepPoint]) -> String {
     s
 }
 
-/// Axis label with the parameter's unit, e.g. `operating.speed_rpm (rpm)`.
-fn label(name: &str) -> String {
-    match registry::find(name).map(|p| p.unit) {
-        Some(unit) if unit != "-" => format!("{name} ({unit})"),
-        _ => name.to_string(),
-    }
+/// The human name of a swept parameter for titles (the dotted name without one).
+fn human(name: &str) -> String {
+    registry::human_name(name).unwrap_or_else(|| name.to_string())
 }
 
 const LEVEL_AXES: [(&str, &str); 2] = [("l_px", "L_px"), ("l_py", "L_py")];
@@ -196,7 +193,7 @@ fn plots(dir: &Path, base: &ParamSet, grid: &Grid, points: &[SweepPoint]) -> Res
         [x, y][which]
     };
     for (which, (stem, name)) in LEVEL_AXES.iter().enumerate() {
-        let y_label = format!("{name} (dB re 20 µPa)");
+        let y_label = format!("{name} [dB re 20 µPa]");
         if let [_, second] = &grid.axes[..] {
             for n in 1..=harmonics {
                 let cells: Vec<(f64, f64, f64)> = points
@@ -209,8 +206,8 @@ fn plots(dir: &Path, base: &ParamSet, grid: &Grid, points: &[SweepPoint]) -> Res
                 out.extend(heat_map(
                     dir.join(format!("{stem}_n{n}")),
                     &format!("{name}, mesh harmonic {n}"),
-                    &label(first.name),
-                    &label(second.name),
+                    &registry::axis_label(first.name),
+                    &registry::axis_label(second.name),
                     &cells,
                     &y_label,
                 )?);
@@ -227,8 +224,8 @@ fn plots(dir: &Path, base: &ParamSet, grid: &Grid, points: &[SweepPoint]) -> Res
                 .collect();
             out.extend(line_chart(
                 dir.join(*stem),
-                &format!("{name} per mesh harmonic vs {}", first.name),
-                &label(first.name),
+                &format!("{name} per mesh harmonic vs {}", human(first.name)),
+                &registry::axis_label(first.name),
                 &y_label,
                 &series,
             )?);
@@ -265,13 +262,17 @@ fn speed_plots(
         .iter()
         .enumerate()
         .find(|(a, _)| *a != speed_axis)
-        .map(|(_, axis)| format!(" at {} = {}", axis.name, axis.text_value(0)))
+        .map(|(_, axis)| {
+            let unit = registry::find(axis.name).map_or("-", |p| p.unit);
+            let unit = if unit == "-" {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            format!(" at {} = {}{unit}", human(axis.name), axis.text_value(0))
+        })
         .unwrap_or_default();
-    let step = slice.len().div_ceil(WATERFALL_SPECTRA).max(1);
-    let mut picked: Vec<usize> = (0..slice.len()).step_by(step).collect();
-    if picked.last() != Some(&(slice.len() - 1)) {
-        picked.push(slice.len() - 1);
-    }
+    let picked = waterfall_picks(slice.len());
     let mut out = Vec::new();
     for (which, (stem, name)) in LEVEL_AXES.iter().enumerate() {
         let spectra: Vec<RpmSpectrum> = picked
@@ -291,8 +292,8 @@ fn speed_plots(
         out.extend(waterfall(
             dir.join(format!("waterfall_{stem}")),
             &format!("{name} per mesh harmonic, stacked by speed{other}"),
-            "mesh harmonic order n",
-            &format!("{name} (dB re 20 µPa)"),
+            "mesh harmonic n",
+            &format!("{name} [dB re 20 µPa]"),
             &spectra,
             WATERFALL_OFFSET_DB,
         )?);
@@ -316,11 +317,44 @@ fn speed_plots(
     let teeth = u32::try_from(params.int("gear.pinion.teeth")).unwrap_or(1);
     out.extend(campbell(
         dir.join("campbell"),
-        &format!("Campbell diagram: mesh harmonics over the LTI natural frequencies{other}"),
+        &format!("Campbell diagram: mesh harmonics and LTI natural frequencies{other}"),
         range,
         harmonics.max(1),
         teeth,
         &naturals,
     )?);
     Ok(out)
+}
+
+/// The grid indices (of `n` speeds) whose spectra the waterfall draws: at most
+/// [`WATERFALL_STEPS`] + 1 at one even index step, from the first speed. The
+/// last speed is included when a step of at least half the largest divides
+/// the grid; otherwise the steps stay even and the top end may be left out.
+fn waterfall_picks(n: usize) -> Vec<usize> {
+    if n <= WATERFALL_STEPS + 1 {
+        return (0..n).collect();
+    }
+    let span = n - 1;
+    let least = span.div_ceil(WATERFALL_STEPS);
+    let step = (least..=span / (WATERFALL_STEPS / 2))
+        .find(|s| span.is_multiple_of(*s))
+        .unwrap_or(least);
+    (0..n).step_by(step).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::waterfall_picks;
+
+    #[test]
+    fn waterfall_steps_are_even() {
+        for n in 1..400 {
+            let p = waterfall_picks(n);
+            assert!(p.len() <= 13 && (n < 2 || p.len() >= 2), "{n}: {p:?}");
+            let steps: Vec<usize> = p.windows(2).map(|w| w[1] - w[0]).collect();
+            assert!(steps.windows(2).all(|w| w[0] == w[1]), "{n}: {p:?}");
+            assert_eq!(p[0], 0);
+        }
+        assert_eq!(waterfall_picks(1000).last(), Some(&999));
+    }
 }

@@ -384,3 +384,112 @@ pub fn accepted(kind: &Kind) -> String {
         Kind::Text => "a name of at most 256 printable characters".to_string(),
     }
 }
+
+/// Short human names of the numeric parameters (every one can be a sweep axis),
+/// for plot axes and titles; the undulation ones are in [`UNDULATION_LABELS`].
+const LABELS: &[(&str, &str)] = &[
+    ("gear.pinion.teeth", "pinion teeth z_p"),
+    ("gear.gear.teeth", "gear teeth z_g"),
+    ("gear.module_mm", "module m"),
+    ("gear.pressure_angle_deg", "pressure angle α"),
+    ("gear.center_distance_mm", "centre distance a"),
+    ("gear.face_width_mm", "face width b"),
+    ("gear.pinion.outside_diameter_mm", "pinion tip diameter"),
+    ("gear.gear.outside_diameter_mm", "gear tip diameter"),
+    ("gear.pinion.root_diameter_mm", "pinion root diameter"),
+    ("gear.gear.root_diameter_mm", "gear root diameter"),
+    ("gear.youngs_modulus_gpa", "Young's modulus E"),
+    ("gear.poisson_ratio", "Poisson's ratio ν"),
+    (
+        "gear.tip_relief.start_roll_angle_deg",
+        "tip relief start roll angle",
+    ),
+    ("gear.tip_relief.amount_um", "tip relief"),
+    ("inertia.pinion.mass_kg", "pinion mass m_p"),
+    (
+        "inertia.pinion.polar_inertia_kg_m2",
+        "pinion polar inertia J_p",
+    ),
+    ("inertia.gear.mass_kg", "gear mass m_g"),
+    ("inertia.gear.polar_inertia_kg_m2", "gear polar inertia J_g"),
+    (
+        "bearings.pinion.kx_mn_per_m",
+        "pinion bearing stiffness k_x",
+    ),
+    (
+        "bearings.pinion.ky_mn_per_m",
+        "pinion bearing stiffness k_y",
+    ),
+    ("bearings.gear.kx_mn_per_m", "gear bearing stiffness k_x"),
+    ("bearings.gear.ky_mn_per_m", "gear bearing stiffness k_y"),
+    ("bearings.damping_ratio", "bearing damping ratio ζ_b"),
+    ("mesh.stiffness.mean_mn_per_m", "mean mesh stiffness k̄"),
+    (
+        "mesh.stiffness.double_to_single_ratio",
+        "stiffness ratio k_H/k_L",
+    ),
+    ("mesh.stiffness.ramp_width", "stiffness transition width w"),
+    ("mesh.damping_ratio", "mesh damping ratio ζ_m"),
+    ("friction.mu0", "friction coefficient μ0"),
+    ("friction.viscosity_mpa_s", "lubricant viscosity η"),
+    ("friction.roughness_um", "surface roughness H_avg"),
+    ("friction.smoothing_per_m", "friction smoothing ψ"),
+    ("operating.speed_rpm", "pinion speed"),
+    ("operating.torque_nm", "pinion torque"),
+    ("acoustics.gamma_x_pa_per_g", "transfer function Γ_x"),
+    ("acoustics.gamma_y_pa_per_g", "transfer function Γ_y"),
+    ("analysis.modal_damping_ratio", "modal damping ratio ζ_r"),
+    ("analysis.harmonics", "mesh harmonics reported"),
+    ("analysis.steps_per_cycle", "steps per mesh cycle"),
+    ("analysis.max_step_us", "longest integration step"),
+    ("node.block_duration_ms", "block duration"),
+    ("node.sample_rate_hz", "output sample rate"),
+    ("node.input_timeout_s", "input timeout"),
+    ("node.max_stamp_skew_s", "largest stamp skew"),
+    ("node.harmonics_rate_hz", "harmonics publish rate"),
+    ("node.order_revolutions", "order-tracking window"),
+    ("node.max_speed_rpm", "highest accepted speed"),
+    ("node.min_torque_nm", "lowest accepted torque"),
+    ("node.max_torque_nm", "highest accepted torque"),
+    ("record.flush_interval_s", "flush interval"),
+    ("record.split_size_mb", "split size"),
+    ("record.split_duration_s", "split duration"),
+    ("compare.sensitivity", "measured sensitivity"),
+    ("compare.sample_rate_hz", "measured sample rate"),
+    ("compare.delay_s", "measured delay"),
+];
+
+/// Human names of the numeric `undulation.<gear>.*` parameters, after the gear's name.
+const UNDULATION_LABELS: &[(&str, &str)] = &[
+    ("amplitude_um", "undulation amplitude H"),
+    ("harmonic", "undulation harmonic N"),
+    ("wavenumber_per_m", "undulation wavenumber κ/2π"),
+    ("phase_rad", "undulation phase φ"),
+    ("seed", "undulation seed"),
+];
+
+/// The short human name of a parameter for plot axes and titles, e.g.
+/// "pinion speed" for `operating.speed_rpm`; `None` for an unknown name or a
+/// parameter without one (words, paths, lists).
+pub fn human_name(name: &str) -> Option<String> {
+    let found = |table: &[(&str, &'static str)], key: &str| {
+        table.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
+    };
+    if let Some(label) = found(LABELS, name) {
+        return Some(label.to_string());
+    }
+    let (gear, rest) = name.strip_prefix("undulation.")?.split_once('.')?;
+    let label = found(UNDULATION_LABELS, rest)?;
+    find(name).map(|_| format!("{gear} {label}"))
+}
+
+/// An axis label of a parameter: its human name and unit in brackets, e.g.
+/// "pinion speed [rpm]" (no brackets when dimensionless; the dotted name when
+/// it has no human name).
+pub fn axis_label(name: &str) -> String {
+    let text = human_name(name).unwrap_or_else(|| name.to_string());
+    match find(name).map(|p| p.unit) {
+        Some(unit) if unit != "-" => format!("{text} [{unit}]"),
+        _ => text,
+    }
+}

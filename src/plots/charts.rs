@@ -2,128 +2,172 @@
 
 use std::path::{Path, PathBuf};
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::RGBColor;
 
+use super::frame::{Entry, Sample};
+use super::lines::{Axis, Labels, Line, Lines, Mark};
+use super::ticks::all_integer;
 use super::{
-    axis_range, finite_range, fmt_number, is_finite_point, palette, render, segments, tick,
-    DrawResult, Figure, Marker, RpmSpectrum, Series, FONT, LABEL_PX, TICK_PX, TITLE_PX,
+    axis_range, finite_range, fmt_number, is_finite_point, palette, render, viridis, Marker,
+    RpmSpectrum, Series, Style,
 };
+use crate::config::registry::axis_label;
 use crate::error::{Error, Result};
 
-/// A chart of polylines (shared by [`line_chart`], [`waterfall`], [`campbell`]).
-struct Lines<'a> {
-    title: &'a str,
-    x_label: &'a str,
-    y_label: &'a str,
-    x_range: (f64, f64),
-    y_range: (f64, f64),
-    /// Legend entries and lines, each drawn broken at non-finite points.
-    lines: Vec<Line>,
-    /// Free text in data coordinates (left-centre anchored).
-    notes: Vec<(String, (f64, f64), RGBColor)>,
-    /// Small circles in data coordinates.
-    marks: Vec<((f64, f64), RGBColor)>,
-    legend: bool,
+const GREY: RGBColor = RGBColor(110, 110, 110);
+
+fn colour_of(style: &Style) -> RGBColor {
+    style.hue.map_or(GREY, palette)
 }
 
-struct Line {
-    name: Option<String>,
-    points: Vec<(f64, f64)>,
-    color: RGBColor,
-    width: u32,
-    dashed: bool,
-}
-
-impl Figure for Lines<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let mut chart = ChartBuilder::on(root)
-            .caption(self.title, (FONT, TITLE_PX))
-            .margin(16)
-            .margin_right(30)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(
-                self.x_range.0..self.x_range.1,
-                self.y_range.0..self.y_range.1,
-            )?;
-        chart
-            .configure_mesh()
-            .x_desc(self.x_label)
-            .y_desc(self.y_label)
-            .axis_desc_style((FONT, LABEL_PX))
-            .label_style((FONT, TICK_PX))
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
-        for line in &self.lines {
-            let style = line.color.stroke_width(line.width);
-            // An all-non-finite line still gets its legend entry.
-            let mut segs = segments(&line.points);
-            if segs.is_empty() {
-                segs.push(Vec::new());
-            }
-            let mut first = true;
-            for seg in &segs {
-                let anno = if line.dashed {
-                    chart.draw_series(DashedLineSeries::new(seg.iter().copied(), 8, 5, style))?
-                } else {
-                    chart.draw_series(LineSeries::new(seg.iter().copied(), style))?
-                };
-                if let (true, Some(name)) = (first, &line.name) {
-                    let c = line.color;
-                    let w = line.width;
-                    anno.label(name.as_str()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(w))
-                    });
-                }
-                first = false;
-                if seg.len() == 1 {
-                    chart.draw_series(std::iter::once(Circle::new(seg[0], 3, style.filled())))?;
-                }
-            }
-        }
-        chart.draw_series(
-            self.marks
-                .iter()
-                .map(|&(p, c)| Circle::new(p, 5, c.stroke_width(2))),
-        )?;
-        let note_style =
-            TextStyle::from((FONT, TICK_PX).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-        chart.draw_series(
-            self.notes
-                .iter()
-                .map(|(text, p, c)| Text::new(text.clone(), *p, note_style.clone().color(c))),
-        )?;
-        if self.legend && self.lines.iter().any(|l| l.name.is_some()) {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font((FONT, TICK_PX))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(160, 160, 160))
-                .draw()?;
-        }
-        Ok(())
+fn line_entry(text: &str, colour: RGBColor, style: &Style) -> Entry {
+    Entry {
+        text: text.to_string(),
+        sample: Sample::Line {
+            colour,
+            width: style.width,
+            dashed: style.dashed,
+            opacity: style.opacity,
+        },
     }
 }
 
-/// `y` (lo, hi) raised at the top so that a legend of `entries` rows in the
-/// upper right corner sits above every line instead of over them (a legend
-/// row is about TICK_PX + 6 px of the ~520 px tall plotting area).
-fn with_legend_room((lo, hi): (f64, f64), entries: usize) -> (f64, f64) {
-    let legend_px = (entries as f64) * f64::from(TICK_PX + 6) + 20.0;
-    let plot_px = f64::from(super::SIZE.1) - 2.0 * 16.0 - f64::from(TITLE_PX) - 50.0 - 10.0;
-    let share = (legend_px / plot_px).min(0.5);
-    (lo, hi + (hi - lo) * share / (1.0 - share))
+/// A line chart built up line by line: styled lines with a legend beside the
+/// plot, labelled events (vertical dashed lines, labels above the plot) and
+/// hollow circles for points shown apart (e.g. data left out of the lines).
+/// The y axis covers the finite data ±5 %; whole-number x data get whole-number
+/// ticks. Units belong in the labels, e.g. `"frequency [Hz]"`.
+#[derive(Debug, Clone, Default)]
+pub struct LineChart {
+    title: String,
+    x_label: String,
+    y_label: String,
+    lines: Vec<(Series, Style)>,
+    points: Vec<(Series, Option<usize>)>,
+    markers: Vec<Marker>,
+    x_ticks: Option<Vec<f64>>,
+    x_padding: f64,
+    x_from: Option<f64>,
+}
+
+impl LineChart {
+    /// An empty chart with a title and axis labels.
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> Self {
+        LineChart {
+            title: title.to_string(),
+            x_label: x_label.to_string(),
+            y_label: y_label.to_string(),
+            ..LineChart::default()
+        }
+    }
+
+    /// Add a line (drawn in the order added; later lines on top).
+    pub fn line(mut self, series: Series, style: Style) -> Self {
+        self.lines.push((series, style));
+        self
+    }
+
+    /// Add hollow circles at `series`' points, with a legend entry; `hue`
+    /// is a palette index (`None`: grey).
+    pub fn points(mut self, series: Series, hue: Option<usize>) -> Self {
+        self.points.push((series, hue));
+        self
+    }
+
+    /// Add labelled events on the x axis (those outside the data are not drawn).
+    pub fn markers(mut self, markers: &[Marker]) -> Self {
+        self.markers.extend_from_slice(markers);
+        self
+    }
+
+    /// Put the x ticks here instead of at a nice step.
+    pub fn x_ticks(mut self, ticks: Vec<f64>) -> Self {
+        self.x_ticks = Some(ticks);
+        self
+    }
+
+    /// Widen the x range by this fraction of the data's span on each side
+    /// (e.g. so that a peak at the last point is not on the frame).
+    pub fn x_padding(mut self, frac: f64) -> Self {
+        self.x_padding = frac.max(0.0);
+        self
+    }
+
+    /// Start the x axis at `x` or before (e.g. the start of a run whose
+    /// first data point comes later, so that an event there is shown).
+    pub fn x_from(mut self, x: f64) -> Self {
+        self.x_from = x.is_finite().then_some(x);
+        self
+    }
+
+    /// Write `<path_stem>.svg` and `<path_stem>.png`; returns both paths.
+    pub fn render(&self, path_stem: impl AsRef<Path>) -> Result<Vec<PathBuf>> {
+        let finite: Vec<(f64, f64)> = self
+            .lines
+            .iter()
+            .map(|(s, _)| s)
+            .chain(self.points.iter().map(|(s, _)| s))
+            .flat_map(|s| s.points.iter().copied())
+            .filter(is_finite_point)
+            .collect();
+        let xs = finite.iter().map(|p| p.0).chain(self.x_from);
+        let x_range = axis_range(finite_range(xs), self.x_padding);
+        let y_range = axis_range(finite_range(finite.iter().map(|p| p.1)), 0.05);
+        let mut legend = Vec::new();
+        let mut lines = Vec::new();
+        for (s, style) in &self.lines {
+            let colour = colour_of(style);
+            lines.push(Line {
+                points: s.points.clone(),
+                colour,
+                width: style.width,
+                dashed: style.dashed,
+                opacity: style.opacity,
+            });
+            legend.push(line_entry(&s.name, colour, style));
+        }
+        let mut marks = Vec::new();
+        for (s, hue) in &self.points {
+            let colour = hue.map_or(GREY, palette);
+            marks.extend(
+                s.points
+                    .iter()
+                    .filter(|p| is_finite_point(p))
+                    .map(|&at| Mark {
+                        at,
+                        colour,
+                        filled: false,
+                    }),
+            );
+            legend.push(Entry {
+                text: s.name.clone(),
+                sample: Sample::Circle {
+                    colour,
+                    filled: false,
+                },
+            });
+        }
+        let mut x = Axis::new(&self.x_label, x_range);
+        x.integer = all_integer(finite.iter().map(|p| p.0));
+        x.ticks = self.x_ticks.clone();
+        let fig = Lines {
+            title: self.title.clone(),
+            x,
+            y: Axis::new(&self.y_label, y_range),
+            lines,
+            marks,
+            events: self.markers.clone(),
+            labels: Labels::None,
+            legend,
+        };
+        render(path_stem.as_ref(), &fig)
+    }
 }
 
 /// A line chart of `series` with a legend, written as `<path_stem>.svg` and
 /// `<path_stem>.png`; returns both paths. Axis ranges cover the finite points
 /// (y padded by 5 %); non-finite points are skipped and break the line.
-/// Units belong in the labels, e.g. `"frequency (Hz)"`, `"L_px (dB re 20 µPa)"`.
+/// Units belong in the labels, e.g. `"frequency [Hz]"`, `"L_px [dB re 20 µPa]"`.
 pub fn line_chart(
     path_stem: impl AsRef<Path>,
     title: &str,
@@ -135,7 +179,7 @@ pub fn line_chart(
 }
 
 /// [`line_chart`] with labelled events: a dashed grey vertical line at each
-/// marker's x (within the data's x range), its label at the top (e.g. a
+/// marker's x (within the data's x range), its label above the plot (e.g. a
 /// torque step or a surface change in a run-up).
 pub fn line_chart_marked(
     path_stem: impl AsRef<Path>,
@@ -145,67 +189,29 @@ pub fn line_chart_marked(
     series: &[Series],
     markers: &[Marker],
 ) -> Result<Vec<PathBuf>> {
-    let finite = || {
-        series
-            .iter()
-            .flat_map(|s| s.points.iter())
-            .filter(|p| is_finite_point(p))
-    };
-    let x_range = axis_range(finite_range(finite().map(|p| p.0)), 0.0);
-    let (y_lo, y_hi) = axis_range(finite_range(finite().map(|p| p.1)), 0.05);
-    let y_range = with_legend_room((y_lo, y_hi), series.len());
-    let grey = RGBColor(120, 120, 120);
-    let shown = || {
-        markers
-            .iter()
-            .filter(move |m| m.x.is_finite() && (x_range.0..=x_range.1).contains(&m.x))
-    };
-    let mut lines: Vec<Line> = series
+    series
         .iter()
         .enumerate()
-        .map(|(i, s)| Line {
-            name: Some(s.name.clone()),
-            points: s.points.clone(),
-            color: palette(i),
-            width: 2,
-            dashed: false,
+        .fold(LineChart::new(title, x_label, y_label), |c, (i, s)| {
+            c.line(s.clone(), Style::solid(i))
         })
-        .collect();
-    lines.extend(shown().map(|m| Line {
-        name: None,
-        points: vec![(m.x, y_range.0), (m.x, y_hi)],
-        color: grey,
-        width: 1,
-        dashed: true,
-    }));
-    // Labels just above the data, staggered so that neighbours do not overlap.
-    let step = (y_range.1 - y_hi) / 4.0;
-    let notes = shown()
-        .enumerate()
-        .map(|(k, m)| {
-            let y = y_hi + step * (0.5 + (k % 2) as f64);
-            (m.label.clone(), (m.x, y), grey)
-        })
-        .collect();
-    let fig = Lines {
-        title,
-        x_label,
-        y_label,
-        x_range,
-        y_range,
-        lines,
-        notes,
-        marks: Vec::new(),
-        legend: true,
-    };
-    render(path_stem.as_ref(), &fig)
+        .markers(markers)
+        .render(path_stem)
+}
+
+/// The unit of a level label "name [unit …]": its first word ("dB").
+fn level_unit(label: &str) -> Option<&str> {
+    let inner = label.rsplit_once('[')?.1.split(']').next()?;
+    inner.split_whitespace().next()
 }
 
 /// Spectra stacked by speed: the spectra are sorted by rpm and the k-th
 /// (from 0, slowest first) is drawn shifted up by k·`offset_per_step` (in
-/// the units of the levels, e.g. 20 dB), labelled with its rpm at its right
-/// end. `x_label` names frequency (Hz) or harmonic order; `y_label` the level
-/// (e.g. "SPL (dB re 20 µPa)"); the offset is appended to it. docs/model.md §9.
+/// the units of the levels, e.g. 10 dB), labelled with its rpm at its right
+/// end, coloured from dark (slow) to light (fast). `x_label` names frequency
+/// or harmonic order (whole-number orders get whole-number ticks); `y_label`
+/// the level (e.g. "L_px [dB re 20 µPa]"), the offset is appended to it.
+/// docs/model.md §9.
 pub fn waterfall(
     path_stem: impl AsRef<Path>,
     title: &str,
@@ -218,7 +224,7 @@ pub fn waterfall(
         return Err(Error::invalid(
             "offset_per_step",
             crate::error::compact(offset_per_step),
-            "a finite offset >= 0 (level units per rpm step)",
+            "a finite offset >= 0 (level units per speed step)",
         ));
     }
     let mut sorted: Vec<&RpmSpectrum> = spectra.iter().collect();
@@ -231,52 +237,62 @@ pub fn waterfall(
             s.points.iter().map(|&(x, y)| (x, y + dy)).collect()
         })
         .collect();
-    let finite = || shifted.iter().flatten().filter(|p| is_finite_point(p));
-    let (x0, x1) = axis_range(finite_range(finite().map(|p| p.0)), 0.0);
-    // Room on the right for the rpm labels.
-    let x_range = (x0, x1 + 0.14 * (x1 - x0));
-    let y_range = axis_range(finite_range(finite().map(|p| p.1)), 0.06);
-    let mut notes = Vec::new();
+    let finite: Vec<(f64, f64)> = shifted
+        .iter()
+        .flatten()
+        .copied()
+        .filter(is_finite_point)
+        .collect();
+    let integer = all_integer(finite.iter().map(|p| p.0));
+    let x_data = finite_range(finite.iter().map(|p| p.0));
+    // Whole-number orders: half an order of room so the end marks are inside.
+    let x_range = match (integer, x_data) {
+        (true, Some((lo, hi))) => (lo - 0.5, hi + 0.5),
+        _ => axis_range(x_data, 0.0),
+    };
+    let y_range = axis_range(finite_range(finite.iter().map(|p| p.1)), 0.06);
+    let n = sorted.len();
+    let colour = |k: usize| viridis(0.82 * k as f64 / (n.max(2) - 1) as f64);
+    let mut ends = Vec::new();
     let mut lines = Vec::new();
+    let mut marks = Vec::new();
     for (k, (s, pts)) in sorted.iter().zip(&shifted).enumerate() {
-        let color = palette(k);
-        if let Some(&(x, y)) = pts.iter().rev().find(|p| is_finite_point(p)) {
-            let label = format!("{} rpm", fmt_number(s.rpm, 1));
-            notes.push((label, (x + 0.01 * (x1 - x0), y), color));
+        let c = colour(k);
+        if let Some(&end) = pts.iter().rev().find(|p| is_finite_point(p)) {
+            ends.push((format!("{} rpm", fmt_number(s.rpm, 1)), end, c));
+        }
+        // Marks only where points are sparse (harmonic orders).
+        if pts.len() <= 40 {
+            marks.extend(pts.iter().filter(|p| is_finite_point(p)).map(|&at| Mark {
+                at,
+                colour: c,
+                filled: true,
+            }));
         }
         lines.push(Line {
-            name: None,
             points: pts.clone(),
-            color,
+            colour: c,
             width: 2,
             dashed: false,
+            opacity: 1.0,
         });
     }
-    let marks = shifted
-        .iter()
-        .enumerate()
-        .flat_map(|(k, pts)| {
-            // Markers only where points are sparse (harmonic orders).
-            let sparse = pts.len() <= 40;
-            pts.iter()
-                .filter(move |p| sparse && is_finite_point(p))
-                .map(move |&p| (p, palette(k)))
-        })
-        .collect();
-    let y_label = format!(
-        "{y_label}, +{} per rpm step",
-        fmt_number(offset_per_step, 3)
-    );
+    let offset = fmt_number(offset_per_step, 3);
+    let y_label = match level_unit(y_label) {
+        Some(unit) => format!("{y_label}, +{offset} {unit} per speed step"),
+        None => format!("{y_label}, +{offset} per speed step"),
+    };
+    let mut x = Axis::new(x_label, x_range);
+    x.integer = integer;
     let fig = Lines {
-        title,
-        x_label,
-        y_label: &y_label,
-        x_range,
-        y_range,
+        title: title.to_string(),
+        x,
+        y: Axis::new(&y_label, y_range),
         lines,
-        notes,
         marks,
-        legend: false,
+        events: Vec::new(),
+        labels: Labels::LineEnds(ends),
+        legend: Vec::new(),
     };
     render(path_stem.as_ref(), &fig)
 }
@@ -285,8 +301,8 @@ pub fn waterfall(
 /// `mesh_harmonics`, z = `teeth` of the pinion, docs/model.md §1) over `rpm_range`
 /// (rpm, lo < hi), with horizontal dashed lines at the natural frequencies (Hz,
 /// docs/model.md §7; values ≤ 0 such as the rigid-body mode, and non-finite values,
-/// are left out) and circles where a harmonic crosses one (a resonance speed
-/// 60·f_r/(n·z) rpm).
+/// are left out), each labelled, and circles where a harmonic crosses one (a
+/// resonance speed 60·f_r/(n·z) rpm); all three are in the legend.
 pub fn campbell(
     path_stem: impl AsRef<Path>,
     title: &str,
@@ -319,48 +335,73 @@ pub fn campbell(
         .collect();
     let f_top = line_f(mesh_harmonics, hi).max(naturals.iter().copied().fold(0.0, f64::max));
     let y_range = (0.0, 1.06 * f_top);
-    let mut lines: Vec<Line> = (1..=mesh_harmonics)
-        .map(|n| Line {
-            name: Some(format!("{n}× mesh: {n}·{teeth}·rpm/60")),
-            points: vec![(lo, line_f(n, lo)), (hi, line_f(n, hi))],
-            color: palette(n - 1),
-            width: 2,
-            dashed: false,
-        })
-        .collect();
-    let grey = RGBColor(110, 110, 110);
-    let mut notes = Vec::new();
-    let mut marks = Vec::new();
-    for (i, &f) in naturals.iter().enumerate() {
+    let mut legend = Vec::new();
+    let mut lines = Vec::new();
+    for n in 1..=mesh_harmonics {
+        let style = Style::solid(n - 1);
         lines.push(Line {
-            name: (i == 0).then(|| "natural frequencies".to_string()),
-            points: vec![(lo, f), (hi, f)],
-            color: grey,
-            width: 1,
-            dashed: true,
+            points: vec![(lo, line_f(n, lo)), (hi, line_f(n, hi))],
+            colour: palette(n - 1),
+            width: style.width,
+            dashed: false,
+            opacity: 1.0,
         });
-        notes.push((
-            format!("{} Hz", fmt_number(f, 1)),
-            (lo + 0.01 * (hi - lo), f + 0.02 * f_top),
-            grey,
+        legend.push(line_entry(
+            &format!("{n}× mesh: {n}·{teeth}·rpm/60"),
+            palette(n - 1),
+            &style,
         ));
+    }
+    let natural = Style {
+        hue: None,
+        dashed: true,
+        width: 1,
+        opacity: 1.0,
+    };
+    let black = RGBColor(0, 0, 0);
+    let mut labels = Vec::new();
+    let mut marks = Vec::new();
+    for &f in &naturals {
+        lines.push(Line {
+            points: vec![(lo, f), (hi, f)],
+            colour: GREY,
+            width: natural.width,
+            dashed: true,
+            opacity: 1.0,
+        });
+        labels.push((format!("{} Hz", fmt_number(f, 1)), f, GREY));
         for n in 1..=mesh_harmonics {
             let rpm = 60.0 * f / (n as f64 * z);
             if (lo..=hi).contains(&rpm) {
-                marks.push(((rpm, f), RGBColor(0, 0, 0)));
+                marks.push(Mark {
+                    at: (rpm, f),
+                    colour: black,
+                    filled: false,
+                });
             }
         }
     }
+    if !naturals.is_empty() {
+        legend.push(line_entry("natural frequency (LTI)", GREY, &natural));
+    }
+    if !marks.is_empty() {
+        legend.push(Entry {
+            text: "resonance crossing".into(),
+            sample: Sample::Circle {
+                colour: black,
+                filled: false,
+            },
+        });
+    }
     let fig = Lines {
-        title,
-        x_label: "pinion speed (rpm)",
-        y_label: "frequency (Hz)",
-        x_range: (lo, hi),
-        y_range,
+        title: title.to_string(),
+        x: Axis::new(&axis_label("operating.speed_rpm"), (lo, hi)),
+        y: Axis::new("frequency [Hz]", y_range),
         lines,
-        notes,
         marks,
-        legend: true,
+        events: Vec::new(),
+        labels: Labels::Levels(labels),
+        legend,
     };
     render(path_stem.as_ref(), &fig)
 }

@@ -1,18 +1,30 @@
-//! Heat maps: a value over an (x, y) grid with a colour bar.
+//! Heat maps: a value over (x, y) cells with a colour bar.
 
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::frame::titled;
+use super::lines::{axes_chart, Axis};
+use super::ticks::all_integer;
 use super::{
-    axis_range, finite_range, render, tick, viridis, DrawResult, Figure, FONT, LABEL_PX, TICK_PX,
-    TITLE_PX,
+    axis_range, diverging, finite_range, fmt_number, render, viridis, ColourScale, DrawResult,
+    Figure, FONT, LABEL_PX, TICK_PX,
 };
 use crate::error::Result;
 
 /// Width of the colour-bar panel, pixels.
 const BAR_PANEL_PX: u32 = 150;
+
+/// One cell of a [`heat_map_cells`]: the rectangle `x[0]..x[1]` ×
+/// `y[0]..y[1]` (data units) and its value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+    pub value: f64,
+}
 
 /// Sorted distinct finite values and the edges of the cells centred on them
 /// (half-way to the neighbours; a lone value gets ±5 % of itself, ±1 at zero).
@@ -42,60 +54,48 @@ fn cell_edges(mut centres: Vec<f64>) -> (Vec<f64>, Vec<f64>) {
 
 struct HeatMap<'a> {
     title: &'a str,
-    x_label: &'a str,
-    y_label: &'a str,
+    x: Axis,
+    y: Axis,
     value_label: &'a str,
-    /// Cell rectangles [(x0, y0), (x1, y1)] with their values (finite only).
-    rects: Vec<([(f64, f64); 2], f64)>,
-    x_range: (f64, f64),
-    y_range: (f64, f64),
+    cells: Vec<Cell>,
     v_range: (f64, f64),
+    scale: ColourScale,
 }
 
 impl HeatMap<'_> {
     fn colour(&self, v: f64) -> RGBColor {
         let (lo, hi) = self.v_range;
-        viridis((v - lo) / (hi - lo))
+        let t = (v - lo) / (hi - lo);
+        match self.scale {
+            ColourScale::Sequential => viridis(t),
+            ColourScale::Diverging => diverging(t),
+        }
     }
 }
 
 impl Figure for HeatMap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let body = root.titled(self.title, (FONT, TITLE_PX))?;
+        let body = titled(root, self.title)?;
         let (w, _) = body.dim_in_pixel();
         let (main, bar) = body.split_horizontally(w.saturating_sub(BAR_PANEL_PX));
-        let mut chart = ChartBuilder::on(&main)
-            .margin(16)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(
-                self.x_range.0..self.x_range.1,
-                self.y_range.0..self.y_range.1,
-            )?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(self.x_label)
-            .y_desc(self.y_label)
-            .axis_desc_style((FONT, LABEL_PX))
-            .label_style((FONT, TICK_PX))
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .draw()?;
-        chart.draw_series(
-            self.rects
-                .iter()
-                .map(|(r, v)| Rectangle::new(*r, self.colour(*v).filled())),
-        )?;
+        let mut chart = axes_chart(&main, &self.x, &self.y, (8, 12), false)?;
+        chart.draw_series(self.cells.iter().map(|c| {
+            Rectangle::new(
+                [(c.x[0], c.y[0]), (c.x[1], c.y[1])],
+                self.colour(c.value).filled(),
+            )
+        }))?;
 
         // Colour bar: the value range as 128 stacked slices.
         let (v0, v1) = self.v_range;
+        let (vc, vd) = Axis::new(self.value_label, self.v_range).coord(8);
         let mut scale = ChartBuilder::on(&bar)
-            .margin_top(16)
-            .margin_bottom(16 + 50)
-            .margin_right(8)
-            .y_label_area_size(90)
-            .build_cartesian_2d(0.0..1.0, v0..v1)?;
+            .margin_top(8)
+            .margin_bottom(12 + 50)
+            .margin_right(20)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..1.0, vc)?;
+        let fv = move |v: &f64| fmt_number(*v, vd);
         scale
             .configure_mesh()
             .disable_mesh()
@@ -103,7 +103,7 @@ impl Figure for HeatMap<'_> {
             .y_desc(self.value_label)
             .axis_desc_style((FONT, LABEL_PX))
             .label_style((FONT, TICK_PX))
-            .y_label_formatter(&tick)
+            .y_label_formatter(&fv)
             .draw()?;
         let steps = 128;
         scale.draw_series((0..steps).map(|i| {
@@ -120,7 +120,7 @@ impl Figure for HeatMap<'_> {
 /// `<path_stem>.png`; returns both paths. The cells form a (possibly uneven)
 /// grid: each is drawn from half-way to its neighbours in x and y, coloured by
 /// value on the viridis scale, with a colour bar titled `value_label` (e.g.
-/// "L_max (dB re 20 µPa)"). Cells with a non-finite x, y or value are left
+/// "L_max [dB re 20 µPa]"). Cells with a non-finite x, y or value are left
 /// blank; the colour scale covers the finite values.
 pub fn heat_map(
     path_stem: impl AsRef<Path>,
@@ -138,26 +138,70 @@ pub fn heat_map(
     let (xs, x_edges) = cell_edges(good.iter().map(|c| c.0).collect());
     let (ys, y_edges) = cell_edges(good.iter().map(|c| c.1).collect());
     let index = |centres: &[f64], v: f64| centres.partition_point(|&c| c < v);
-    let rects = good
+    let rects: Vec<Cell> = good
         .iter()
-        .map(|&(x, y, v)| {
+        .map(|&(x, y, value)| {
             let (i, j) = (index(&xs, x), index(&ys, y));
-            (
-                [(x_edges[i], y_edges[j]), (x_edges[i + 1], y_edges[j + 1])],
-                v,
-            )
+            Cell {
+                x: [x_edges[i], x_edges[i + 1]],
+                y: [y_edges[j], y_edges[j + 1]],
+                value,
+            }
         })
         .collect();
-    let span = |edges: &[f64]| edges.first().map(|&lo| (lo, edges[edges.len() - 1]));
-    let fig = HeatMap {
+    heat_map_cells(
+        path_stem,
         title,
         x_label,
         y_label,
+        &rects,
         value_label,
-        rects,
-        x_range: axis_range(span(&x_edges), 0.0),
-        y_range: axis_range(span(&y_edges), 0.0),
-        v_range: axis_range(finite_range(good.iter().map(|c| c.2)), 0.0),
+        ColourScale::Sequential,
+    )
+}
+
+/// A heat map of explicit cell rectangles (e.g. the speed bins of a report),
+/// coloured on `scale`: [`ColourScale::Sequential`] over the finite values'
+/// range, or [`ColourScale::Diverging`] symmetric about 0 (0 is neutral).
+/// An axis whose cell centres are all whole numbers (harmonic orders) gets
+/// whole-number ticks. Cells with a non-finite coordinate or value are left out.
+pub fn heat_map_cells(
+    path_stem: impl AsRef<Path>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    cells: &[Cell],
+    value_label: &str,
+    scale: ColourScale,
+) -> Result<Vec<PathBuf>> {
+    let good: Vec<Cell> = cells
+        .iter()
+        .copied()
+        .filter(|c| c.x.iter().chain(&c.y).all(|v| v.is_finite()) && c.value.is_finite())
+        .collect();
+    let centre = |r: [f64; 2]| 0.5 * (r[0] + r[1]);
+    let span = |f: &dyn Fn(&Cell) -> [f64; 2]| finite_range(good.iter().flat_map(f));
+    let mut x = Axis::new(x_label, axis_range(span(&|c| c.x), 0.0));
+    x.integer = all_integer(good.iter().map(|c| centre(c.x)));
+    let mut y = Axis::new(y_label, axis_range(span(&|c| c.y), 0.0));
+    y.integer = all_integer(good.iter().map(|c| centre(c.y)));
+    let values = finite_range(good.iter().map(|c| c.value));
+    let v_range = match scale {
+        ColourScale::Sequential => axis_range(values, 0.0),
+        ColourScale::Diverging => {
+            let m = values.map_or(0.0, |(lo, hi)| lo.abs().max(hi.abs()));
+            let m = if m > 0.0 { m } else { 1.0 };
+            (-m, m)
+        }
+    };
+    let fig = HeatMap {
+        title,
+        x,
+        y,
+        value_label,
+        cells: good,
+        v_range,
+        scale,
     };
     render(path_stem.as_ref(), &fig)
 }

@@ -17,7 +17,11 @@
 //! data. Every function returns the paths written, SVG first.
 
 mod charts;
+mod colour;
+mod frame;
 mod heat;
+mod lines;
+mod ticks;
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -28,8 +32,11 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 
-pub use charts::{campbell, line_chart, line_chart_marked, waterfall};
-pub use heat::heat_map;
+pub use charts::{campbell, line_chart, line_chart_marked, waterfall, LineChart};
+pub use colour::{palette_rgb, ColourScale};
+pub use heat::{heat_map, heat_map_cells, Cell};
+
+pub(crate) use colour::{diverging, palette, viridis};
 
 /// DejaVu Sans (Bitstream Vera licence, see `assets/DejaVuSans-LICENSE.txt`).
 static FONT_TTF: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
@@ -47,6 +54,47 @@ pub struct Marker {
     pub x: f64,
     /// What happened there, e.g. "45.2 N·m".
     pub label: String,
+}
+
+/// How a line of a [`LineChart`] is drawn: a palette colour (the same index
+/// gives the same hue), solid or dashed, its width (px) and opacity (0–1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Style {
+    /// Index into the line palette ([`palette_rgb`]); `None` is grey.
+    pub hue: Option<usize>,
+    pub dashed: bool,
+    pub width: u32,
+    pub opacity: f64,
+}
+
+impl Style {
+    /// A solid 2 px line of palette colour `hue`.
+    pub fn solid(hue: usize) -> Self {
+        Style {
+            hue: Some(hue),
+            dashed: false,
+            width: 2,
+            opacity: 1.0,
+        }
+    }
+
+    /// A dashed 2 px line of palette colour `hue`.
+    pub fn dashed(hue: usize) -> Self {
+        Style {
+            dashed: true,
+            ..Style::solid(hue)
+        }
+    }
+
+    /// This style with another width (px).
+    pub fn width(self, width: u32) -> Self {
+        Style { width, ..self }
+    }
+
+    /// This style with another opacity (0–1).
+    pub fn opacity(self, opacity: f64) -> Self {
+        Style { opacity, ..self }
+    }
 }
 
 /// One named line of a [`line_chart`].
@@ -188,53 +236,6 @@ pub(crate) fn axis_range(range: Option<(f64, f64)>, frac: f64) -> (f64, f64) {
     }
 }
 
-/// Distinguishable line colours (the "tab10" palette).
-pub(crate) fn palette(i: usize) -> RGBColor {
-    const C: [(u8, u8, u8); 10] = [
-        (31, 119, 180),
-        (255, 127, 14),
-        (44, 160, 44),
-        (214, 39, 40),
-        (148, 103, 189),
-        (140, 86, 75),
-        (227, 119, 194),
-        (127, 127, 127),
-        (188, 189, 34),
-        (23, 190, 207),
-    ];
-    let (r, g, b) = C[i % C.len()];
-    RGBColor(r, g, b)
-}
-
-/// The viridis colour map at t ∈ [0, 1] (clamped), linear between 9 anchors.
-pub(crate) fn viridis(t: f64) -> RGBColor {
-    const A: [(f64, f64, f64); 9] = [
-        (68.0, 1.0, 84.0),
-        (71.0, 44.0, 122.0),
-        (59.0, 81.0, 139.0),
-        (44.0, 113.0, 142.0),
-        (33.0, 144.0, 141.0),
-        (39.0, 173.0, 129.0),
-        (92.0, 200.0, 99.0),
-        (170.0, 220.0, 50.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let s = t * (A.len() - 1) as f64;
-    let i = (s.floor() as usize).min(A.len() - 2);
-    let f = s - i as f64;
-    let mix = |a: f64, b: f64| (a + f * (b - a)).round() as u8;
-    RGBColor(
-        mix(A[i].0, A[i + 1].0),
-        mix(A[i].1, A[i + 1].1),
-        mix(A[i].2, A[i + 1].2),
-    )
-}
-
 /// A number for labels: at most `decimals` decimals, trailing zeros dropped
 /// (9000.0 → "9000", 2.50 → "2.5"); tiny magnitudes in exponent form.
 pub(crate) fn fmt_number(v: f64, decimals: usize) -> String {
@@ -254,13 +255,8 @@ pub(crate) fn fmt_number(v: f64, decimals: usize) -> String {
     }
 }
 
-/// Tick label text.
-pub(crate) fn tick(v: &f64) -> String {
-    fmt_number(*v, 6)
-}
-
 /// Font family and sizes used by every chart (pixels).
 pub(crate) const FONT: &str = "sans-serif";
-pub(crate) const TITLE_PX: u32 = 26;
+pub(crate) const TITLE_PX: u32 = 24;
 pub(crate) const LABEL_PX: u32 = 16;
 pub(crate) const TICK_PX: u32 = 14;
