@@ -345,6 +345,38 @@ fn compare_charts_read_as_the_report_says() {
             });
         }
     }
+    // Legend rows paired (Hn predicted right below Hn measured) and every
+    // wide measured line drawn before (under) the dashes of the predicted.
+    let legend: Vec<&str> = tracks
+        .texts
+        .iter()
+        .filter(|t| t.text.starts_with('H') && t.text.contains(" m") | t.text.contains(" p"))
+        .map(|t| t.text.as_str())
+        .collect();
+    let paired: Vec<String> = (1..=harmonics)
+        .flat_map(|n| [format!("H{n} measured"), format!("H{n} predicted")])
+        .collect();
+    f.check(legend == paired, || {
+        format!("order tracks: legend rows {legend:?}")
+    });
+    let (tx0, ty0, tx1, ty1) = tracks.plot_area();
+    let inside = |s: &svg::Stroke| {
+        s.points
+            .iter()
+            .all(|&(x, y)| (tx0..=tx1).contains(&x) && (ty0..=ty1).contains(&y))
+    };
+    let last_wide = tracks
+        .strokes
+        .iter()
+        .rposition(|s| s.width >= 4.0 && s.points.len() > 2 && inside(s));
+    let first_dash = tracks
+        .strokes
+        .iter()
+        .position(|s| s.width == 2.0 && s.points.len() == 2 && inside(s));
+    f.check(
+        matches!((last_wide, first_dash), (Some(w), Some(d)) if w < d),
+        || format!("order tracks: a measured line drawn over the predicted ({last_wide:?}, {first_dash:?})"),
+    );
     let fill = y_fill(&tracks, 3);
     f.check(fill > 0.8, || {
         format!("order tracks span {:.0} % of the y axis", 100.0 * fill)

@@ -386,6 +386,8 @@ fn check_plots(dir: &Path, stems: &[&str], stdout: &str) {
         }
         check_svg(&dir.join(format!("{stem}.svg")));
         check_png(&dir.join(format!("{stem}.png")));
+        // Units as `[unit]`, human names, nothing on the border.
+        svg::check_frame(&dir.join(format!("{stem}.svg")));
     }
 }
 

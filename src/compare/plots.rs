@@ -71,8 +71,6 @@ pub fn write_plots(report: &CompareReport, dir: &Path) -> Result<Vec<PathBuf>> {
             Series::new(format!("H{} measured", n + 1), track(n, true)),
             Style::solid(n).width(4).opacity(0.45),
         );
-    }
-    for n in 0..report.harmonic_count {
         tracks = tracks.line(
             Series::new(format!("H{} predicted", n + 1), track(n, false)),
             Style::dashed(n).width(2),

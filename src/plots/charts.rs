@@ -61,7 +61,9 @@ impl LineChart {
         }
     }
 
-    /// Add a line (drawn in the order added; later lines on top).
+    /// Add a line: listed in the legend in the order added, drawn wider
+    /// lines first (so a narrow line on a wide one shows both), then in the
+    /// order added.
     pub fn line(mut self, series: Series, style: Style) -> Self {
         self.lines.push((series, style));
         self
@@ -115,7 +117,13 @@ impl LineChart {
         let y_range = axis_range(finite_range(finite.iter().map(|p| p.1)), 0.05);
         let mut legend = Vec::new();
         let mut lines = Vec::new();
+        // Legend in the order added; wider lines drawn first (underneath).
+        let mut order: Vec<usize> = (0..self.lines.len()).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(self.lines[i].1.width));
         for (s, style) in &self.lines {
+            legend.push(line_entry(&s.name, colour_of(style), style));
+        }
+        for (s, style) in order.iter().map(|&i| &self.lines[i]) {
             let colour = colour_of(style);
             lines.push(Line {
                 points: s.points.clone(),
@@ -124,7 +132,6 @@ impl LineChart {
                 dashed: style.dashed,
                 opacity: style.opacity,
             });
-            legend.push(line_entry(&s.name, colour, style));
         }
         let mut marks = Vec::new();
         for (s, hue) in &self.points {
