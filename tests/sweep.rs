@@ -577,6 +577,20 @@ fn speed_sweep_charts_read_cleanly() {
             });
         }
     }
+    // Each label sits on a pale box drawn after the lines (not struck through).
+    for t in &labels {
+        let boxed = campbell.rects.iter().any(|r| {
+            r.fill == Some((255, 255, 255))
+                && r.h < 40.0
+                && r.x <= t.x1 - 4.0
+                && r.x + r.w >= t.x1
+                && r.y <= t.y1 - 4.0
+                && r.y + r.h >= t.y1
+        });
+        f.check(boxed, || {
+            format!("campbell: {:?} has no background", t.text)
+        });
+    }
     let natural = campbell
         .texts
         .iter()

@@ -276,6 +276,13 @@ impl Figure for Lines {
                 let lane = lanes(&boxes, 3.0);
                 for (((label, _, c), (_, base)), col) in items.iter().zip(&boxes).zip(lane) {
                     let right = px.end - 6 - col as i32 * (widest + 14);
+                    // A pale box so that lines crossing the label do not strike it.
+                    let (tw, _) = text_size(root, label, TICK_PX)?;
+                    let top = (*base as i32) - TICK_PX as i32 - 1;
+                    root.draw(&Rectangle::new(
+                        [(right - tw as i32 - 3, top), (right + 3, *base as i32 + 2)],
+                        WHITE.mix(0.85).filled(),
+                    ))?;
                     root.draw(&Text::new(
                         label.clone(),
                         (right, *base as i32),
