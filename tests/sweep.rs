@@ -386,6 +386,8 @@ fn check_plots(dir: &Path, stems: &[&str], stdout: &str) {
         }
         check_svg(&dir.join(format!("{stem}.svg")));
         check_png(&dir.join(format!("{stem}.png")));
+        // Units as `[unit]`, human names, nothing on the border.
+        svg::check_frame(&dir.join(format!("{stem}.svg")));
     }
 }
 
@@ -526,3 +528,6 @@ fn zero_torque_points_read_as_documented_in_every_format() {
         check_svg(&plots.join(format!("{stem}.svg")));
     }
 }
+
+#[path = "common/svg.rs"]
+mod svg;
