@@ -96,6 +96,8 @@ fn runup_outputs(sets: &[&str]) -> (Vec<VibrationBlock>, Vec<HarmonicSpl>) {
         |e| match &e.output {
             Output::Vibration(v) => blocks.push(v.clone()),
             Output::Harmonics(h) => reports.push(h.clone()),
+            // The run-up fixture records no measured stream: no comparisons.
+            Output::Comparison(_) => {}
         },
         |_, _| {},
     )

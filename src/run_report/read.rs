@@ -88,11 +88,16 @@ fn is_gearnoise_type(type_name: &str) -> bool {
 }
 
 impl RunData {
-    /// Topics with messages whose type gearnoise neither reads nor writes.
+    /// Topics with messages whose type gearnoise neither reads nor writes
+    /// (its own recorded-parameters topic, a `std_msgs/msg/String`, is not one).
     pub fn candidate_streams(&self) -> Vec<(String, String, u64)> {
         self.topics
             .iter()
-            .filter(|t| t.messages > 0 && !is_gearnoise_type(&t.type_name))
+            .filter(|t| {
+                t.messages > 0
+                    && !is_gearnoise_type(&t.type_name)
+                    && t.topic != crate::session::recorded_params::PARAMETERS_TOPIC
+            })
             .map(|t| (t.topic.clone(), t.type_name.clone(), t.messages))
             .collect()
     }
