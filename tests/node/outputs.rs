@@ -25,7 +25,7 @@ fn steady_input_gives_outputs_and_harmonics_converge_to_analyze() {
     stop_running(&mut node, dir);
     let vib = of(&out, "vibration");
     assert!(
-        vib.len() > 150,
+        vib.len() >= wall_floor(100.0, 3.0),
         "{} vibration blocks in ~3 s of input",
         vib.len()
     );
@@ -36,19 +36,24 @@ fn steady_input_gives_outputs_and_harmonics_converge_to_analyze() {
         assert_eq!(v["speed_rpm"], 4875.0);
     }
     // Consecutive blocks are 10 ms apart in stamp.
-    let gaps: Vec<i64> = vib
-        .windows(2)
-        .map(|w| w[1]["stamp_ns"].as_i64().unwrap() - w[0]["stamp_ns"].as_i64().unwrap())
-        .collect();
+    let gaps = stamp_gaps(&vib);
     assert!(
         gaps.iter().all(|g| (g - 10_000_000).abs() <= 1000),
         "{gaps:?}"
     );
     let harm = of(&out, "harmonics");
     assert!(
-        harm.len() >= 20,
+        harm.len() >= wall_floor(10.0, 3.0),
         "{} harmonic reports in ~3 s at 10 Hz",
         harm.len()
+    );
+    // 10 Hz in model time: consecutive reports 100 ms apart in stamp.
+    assert!(
+        stamp_gaps(&harm)
+            .iter()
+            .all(|g| (g - 100_000_000).abs() <= 1000),
+        "{:?}",
+        stamp_gaps(&harm)
     );
     let (ax, ay) = analyze_spl(&["operating.speed_rpm=4875", "operating.torque_nm=45.2"]);
     let last = harm.last().unwrap();
@@ -86,9 +91,12 @@ fn steady_input_gives_outputs_and_harmonics_converge_to_analyze() {
 fn a_speed_ramp_on_joint_states_is_tracked() {
     let scene = Scene::new("ramp");
     let dir = scene.dir();
+    // The listener starts before the publisher and listens 6 s: the 2 s ramp's end must
+    // fall in its window however late the publisher starts (3.5 s missed the last 1.4 s of
+    // the ramp at a load average of 13; this test sees the end of the ramp or fails).
     let (mut node, out) = scene.run(
         &["node"],
-        3.5,
+        6.0,
         &[
             "probe",
             "--publish",
@@ -105,7 +113,7 @@ fn a_speed_ramp_on_joint_states_is_tracked() {
     );
     stop(&mut node, "TERM", dir);
     let vib = of(&out, "vibration");
-    assert!(vib.len() > 100, "{} blocks", vib.len());
+    assert!(vib.len() >= wall_floor(100.0, 2.0), "{} blocks", vib.len());
     let speeds: Vec<f64> = vib
         .iter()
         .map(|v| v["speed_rpm"].as_f64().unwrap())
@@ -114,7 +122,9 @@ fn a_speed_ramp_on_joint_states_is_tracked() {
         speeds.windows(2).all(|w| w[1] >= w[0] - 1e-9),
         "speed not monotonic: {speeds:?}"
     );
-    assert!(speeds[0] < 1200.0, "first block at {} rpm", speeds[0]);
+    // The first inputs may be lost to discovery (volatile durability): the first block
+    // is in the first half of the ramp, the last one at its end (reliable delivery).
+    assert!(speeds[0] < 2000.0, "first block at {} rpm", speeds[0]);
     assert!(
         *speeds.last().unwrap() > 2800.0,
         "last block at {} rpm",
@@ -126,10 +136,11 @@ fn a_speed_ramp_on_joint_states_is_tracked() {
         let t = (v["stamp_ns"].as_f64().unwrap() - t0) * 1e-9;
         let s = v["speed_rpm"].as_f64().unwrap();
         let expect = (speeds[0] + 1000.0 * t).min(3000.0);
-        // Within 150 ms of the ramp: input transport and the node's own pacing on
-        // a loaded 2-core machine (70 ms was seen in CI beside other node tests).
+        // Within 500 ms of the ramp: input transport and the node's own pacing (70 ms
+        // was seen in CI beside other node tests; a margin of 7x that for a loaded
+        // machine). A node that ignored the ramp would be off by up to 2000 rpm.
         assert!(
-            (s - expect).abs() < 150.0,
+            (s - expect).abs() < 500.0,
             "at {t:.3} s: {s} rpm, ramp {expect}"
         );
     }
@@ -180,7 +191,7 @@ fn bad_input_is_rejected_and_reported_and_missing_input_goes_stale() {
     );
     // The node kept running on the last good input...
     let vib = of(&out, "vibration");
-    assert!(vib.len() > 150, "{} blocks", vib.len());
+    assert!(vib.len() >= wall_floor(100.0, 2.5), "{} blocks", vib.len());
     assert!(vib
         .iter()
         .all(|v| v["finite"] == true && v["speed_rpm"] == 4875.0));
@@ -196,9 +207,13 @@ fn bad_input_is_rejected_and_reported_and_missing_input_goes_stale() {
     let last_vib = vib.last().unwrap()["recv_ns"].as_u64().unwrap();
     let tail = out.iter().filter(|v| v["kind"] == "vibration").count();
     assert_eq!(tail, vib.len());
+    // The first block comes after the first input, so the last input was sent at most
+    // 2.5 s after it; outputs stop node.input_timeout_s (0.5 s) after that. The margin
+    // of 3 s covers delivery and scheduling delays on a loaded machine: a node that went
+    // on publishing would do so for the rest of the 5 s listen.
     let last_input_guess = vib.first().unwrap()["recv_ns"].as_u64().unwrap() + 2_500_000_000;
     assert!(
-        last_vib < last_input_guess + 1_500_000_000,
+        last_vib < last_input_guess + 3_000_000_000,
         "outputs went on after the input stopped"
     );
 }

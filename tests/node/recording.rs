@@ -28,11 +28,20 @@ fn sigint_and_sigterm_finish_the_recording() {
             "SIG{sig}: no metadata.yaml"
         );
         let c = counts(&bag);
-        assert!(c["/drive/shaft_state"] >= 140, "SIG{sig}: {c:?}");
-        assert!(c["/gearnoise/vibration"] >= 140, "SIG{sig}: {c:?}");
-        assert!(c["/gearnoise/harmonics"] >= 10, "SIG{sig}: {c:?}");
-        assert!(c["/diagnostics"] >= 1, "SIG{sig}: {c:?}");
         let err = stderr(dir, "node");
+        // Count-based: every input the node received is in the bag. How many of the 150
+        // arrive, and so how many blocks they drive, depends on when discovery completes
+        // (inputs sent before are lost, volatile durability): floors of a quarter.
+        assert_eq!(
+            c["/drive/shaft_state"],
+            inputs_received(&err) as u64,
+            "SIG{sig}: {c:?}"
+        );
+        let floor = |hz| wall_floor(hz, 1.5) as u64;
+        assert!(c["/drive/shaft_state"] >= floor(100.0), "SIG{sig}: {c:?}");
+        assert!(c["/gearnoise/vibration"] >= floor(100.0), "SIG{sig}: {c:?}");
+        assert!(c["/gearnoise/harmonics"] >= floor(10.0), "SIG{sig}: {c:?}");
+        assert!(c["/diagnostics"] >= 1, "SIG{sig}: {c:?}");
         assert!(err.contains("recording:"), "SIG{sig}: {err}");
         independent_readers_agree(&bag, &c, &format!("SIG{sig}"));
     }
@@ -217,14 +226,7 @@ fn every_received_input_is_recorded_at_10_khz_and_a_killed_node_leaves_its_chunk
     assert!(wait(&mut publisher, 900, dir, "publisher").success());
     std::thread::sleep(Duration::from_millis(500));
     stop(&mut node, "INT", dir);
-    let err = stderr(dir, "node");
-    let received: usize = err
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .windows(2)
-        .find(|w| w[1] == "inputs")
-        .and_then(|w| w[0].trim_end_matches(';').parse().ok())
-        .unwrap_or_else(|| panic!("no input count in {err}"));
+    let received = inputs_received(&stderr(dir, "node"));
     let msgs = shaft_messages(&bag);
     assert_eq!(msgs.len(), received, "recorded vs received");
     let sent = lines(dir, "publisher")[0]["count"].as_u64().unwrap() as usize;
@@ -249,8 +251,13 @@ fn every_received_input_is_recorded_at_10_khz_and_a_killed_node_leaves_its_chunk
     let _ = wait(&mut node, 10, dir, "node2");
     assert!(wait(&mut publisher, 30, dir, "publisher2").success());
     let msgs = shaft_messages(&bag);
-    // About 4 s of 100 Hz input were received before the kill; at most ~1 s is lost.
-    assert!(msgs.len() >= 200, "{} inputs salvaged", msgs.len());
+    // About 4 s of 100 Hz input were received before the kill (less when the node starts
+    // slowly on a loaded machine); at most ~1 s is lost: a floor of a quarter of 4 s.
+    assert!(
+        msgs.len() >= wall_floor(100.0, 4.0),
+        "{} inputs salvaged",
+        msgs.len()
+    );
     succeeded(&[
         "recover",
         &bag_s,
@@ -259,7 +266,10 @@ fn every_received_input_is_recorded_at_10_khz_and_a_killed_node_leaves_its_chunk
     ]);
     let c = counts(&dir.join("salvaged"));
     assert_eq!(c["/drive/shaft_state"] as usize, msgs.len(), "{c:?}");
-    assert!(c["/gearnoise/vibration"] >= 200, "{c:?}");
+    assert!(
+        c["/gearnoise/vibration"] as usize >= wall_floor(100.0, 4.0),
+        "{c:?}"
+    );
 }
 
 #[test]

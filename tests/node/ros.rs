@@ -40,12 +40,18 @@ fn ros_args_name_namespace_remap_parameters_and_parameter_services() {
         &["probe", "--publish", "2.5", "--shaft-topic", "/rig/shaft"],
     );
     let harm = of(&out, "harmonics");
-    assert!(of(&out, "vibration").len() > 150, "remapped input not used");
-    // 5 Hz over ~2.5 s of input (10 Hz would give ~25).
     assert!(
-        (8..=16).contains(&harm.len()),
-        "{} harmonic reports",
-        harm.len()
+        of(&out, "vibration").len() >= wall_floor(100.0, 2.5),
+        "remapped input not used"
+    );
+    // 5 Hz in model time: consecutive reports 200 ms apart in stamp (10 Hz: 100 ms).
+    assert!(harm.len() >= 2, "{} harmonic reports", harm.len());
+    assert!(
+        stamp_gaps(&harm)
+            .iter()
+            .all(|g| (g - 200_000_000).abs() <= 1000),
+        "{:?}",
+        stamp_gaps(&harm)
     );
 
     let mut setter = scene.spawn(
@@ -100,10 +106,13 @@ fn ros_args_name_namespace_remap_parameters_and_parameter_services() {
         3.0,
         &["probe", "--publish", "1.5", "--shaft-topic", "/rig/shaft"],
     );
+    // Every input is now rejected: counted, and no output (the earlier input is long
+    // stale), however many of the 150 arrive.
     let rejected = max_value(&of(&out, "diagnostics"), "rejected.shaft_state.speed_rpm");
+    assert!(rejected >= 1, "no rejection counted");
     assert!(
-        rejected >= 100,
-        "speed above the new limit accepted: {rejected} rejections"
+        of(&out, "vibration").is_empty(),
+        "speed above the new limit accepted ({rejected} rejections)"
     );
     stop(&mut node, "INT", dir);
 }
@@ -131,8 +140,14 @@ fn interop_with_cyclone_dds_from_python() {
     stop(&mut node, "INT", dir);
     let got: Value = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stdout)));
-    assert!(got["vibration"].as_u64().unwrap() > 150, "{got}");
-    assert!(got["harmonics"].as_u64().unwrap() > 15, "{got}");
+    assert!(
+        got["vibration"].as_u64().unwrap() >= wall_floor(100.0, 2.5) as u64,
+        "{got}"
+    );
+    assert!(
+        got["harmonics"].as_u64().unwrap() >= wall_floor(10.0, 2.5) as u64,
+        "{got}"
+    );
     assert_eq!(got["samples"], serde_json::json!([512]), "{got}");
     assert_eq!(got["speeds"], serde_json::json!([3000.0]), "{got}");
     let spl = got["last_spl_px_db"].as_array().unwrap();
@@ -161,7 +176,7 @@ fn ros_domain_id_and_localhost_only_are_honoured() {
     stop(&mut node, "TERM", dir);
     let same = lines(dir, "same");
     assert!(
-        of(&same, "vibration").len() > 150,
+        of(&same, "vibration").len() >= wall_floor(100.0, 2.5),
         "domain 17 peer got {} blocks",
         of(&same, "vibration").len()
     );

@@ -203,3 +203,31 @@ pub fn shaft_messages(bag: &Path) -> Vec<gearnoise::recording::BagMessage> {
         .filter(|m| m.topic.topic == "/drive/shaft_state")
         .collect()
 }
+
+/// The fewest outputs a test asks for from `seconds` of input at `rate_hz`: a quarter of
+/// what a free machine gives. The node's block clock runs on the wall clock, so the count
+/// in a fixed window falls when discovery or scheduling is slow (a loaded 2-core CI
+/// machine has lost up to a second of a 3 s window); a quarter keeps the test red for a
+/// node that stops or stalls, and the stamp checks beside it are count-based.
+pub fn wall_floor(rate_hz: f64, seconds: f64) -> usize {
+    (rate_hz * seconds / 4.0) as usize
+}
+
+/// Gaps between consecutive stamps (`stamp_ns`) of `v`, ns.
+pub fn stamp_gaps(v: &[&Value]) -> Vec<i64> {
+    v.windows(2)
+        .map(|w| w[1]["stamp_ns"].as_i64().unwrap() - w[0]["stamp_ns"].as_i64().unwrap())
+        .collect()
+}
+
+/// The inputs the node says it received, from its stderr ("stopped after N blocks; M
+/// inputs received").
+pub fn inputs_received(node_stderr: &str) -> usize {
+    node_stderr
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .windows(2)
+        .find(|w| w[1] == "inputs")
+        .and_then(|w| w[0].trim_end_matches(';').parse().ok())
+        .unwrap_or_else(|| panic!("no input count in {node_stderr}"))
+}
