@@ -6,15 +6,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
 
-/// A harness: what it parses, where its seeds come from, and the function that takes the
-/// bytes (any result is fine; a panic is a crash).
-pub struct Harness {
-    pub name: &'static str,
-    pub corpus: Vec<Vec<u8>>,
-    /// Mutants are cut to this many bytes.
-    pub max_len: usize,
-    pub run: fn(&[u8]),
-}
+pub use super::harnesses::Harness;
 
 /// xorshift64* (a fixed seed gives the same mutants on every machine).
 pub struct Rng(u64);

@@ -1,6 +1,10 @@
 //! One harness per decoder or parser that takes outside bytes, each with a corpus of valid
 //! inputs of its format (the repository's bags, configs and tables, and messages encoded
 //! here). A harness may return any error; it must not panic.
+//!
+//! Shared by the seeded smoke run (`tests/fuzz`) and the coverage-guided libFuzzer targets
+//! (`fuzz/fuzz_targets`, one per harness): the includer defines `REPO_ROOT`, the
+//! repository's root folder.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -20,10 +24,18 @@ use gearnoise::ros::{
 };
 use gearnoise::session::InputKind;
 
-use super::driver::Harness;
+/// A harness: what it parses, where its seeds come from, and the function that takes the
+/// bytes (any result is fine; a panic is a crash).
+pub struct Harness {
+    pub name: &'static str,
+    pub corpus: Vec<Vec<u8>>,
+    /// Mutants are cut to this many bytes.
+    pub max_len: usize,
+    pub run: fn(&[u8]),
+}
 
 fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+    Path::new(super::REPO_ROOT).join(path)
 }
 
 fn read(path: &str) -> Vec<u8> {
@@ -67,7 +79,7 @@ fn mcap_corpus() -> Vec<Vec<u8>> {
 }
 
 /// MCAP reading, strict and tolerant: open, topics, metadata records, every message.
-fn mcap_read(data: &[u8]) {
+pub fn mcap_read(data: &[u8]) {
     let path = scratch("mcap");
     std::fs::write(&path, data).expect("scratch file");
     for tolerant in [false, true] {
@@ -84,7 +96,7 @@ fn mcap_read(data: &[u8]) {
 }
 
 /// `recover` of a damaged file into a new bag.
-fn mcap_recover(data: &[u8]) {
+pub fn mcap_recover(data: &[u8]) {
     let input = scratch("mcap");
     let output = scratch("out");
     std::fs::write(&input, data).expect("scratch file");
@@ -175,7 +187,7 @@ fn cdr_corpus() -> Vec<Vec<u8>> {
 }
 
 /// Typed decoding (serde, as the node and replay decode inputs) of the selected type.
-fn cdr_typed(data: &[u8]) {
+pub fn cdr_typed(data: &[u8]) {
     let Some((&selector, payload)) = data.split_first() else {
         return;
     };
@@ -195,7 +207,7 @@ fn cdr_typed(data: &[u8]) {
 }
 
 /// Schema-driven decoding (as `compare` and the bag tools read any stream).
-fn cdr_dynamic(data: &[u8]) {
+pub fn cdr_dynamic(data: &[u8]) {
     let Some((&selector, payload)) = data.split_first() else {
         return;
     };
@@ -220,7 +232,7 @@ fn schema_corpus() -> Vec<Vec<u8>> {
 
 /// `ros2msg` schema text (an MCAP channel's schema): first line the type, then the text;
 /// a parsed set then decodes the sample payload of a VibrationBlock with it.
-fn msg_schema(data: &[u8]) {
+pub fn msg_schema(data: &[u8]) {
     let t = text(data);
     let (main, schema) = t.split_once('\n').unwrap_or((&t, ""));
     if let Ok(set) = MsgSet::from_ros2msg_schema(main.trim(), schema) {
@@ -231,17 +243,17 @@ fn msg_schema(data: &[u8]) {
     }
 }
 
-fn metadata_yaml(data: &[u8]) {
+pub fn metadata_yaml(data: &[u8]) {
     let _ = BagMetadata::from_yaml(&text(data), Path::new("metadata.yaml"));
 }
 
-fn param_yaml(data: &[u8]) {
+pub fn param_yaml(data: &[u8]) {
     let mut p = ParamSet::nasa_glenn();
     let _ = p.apply_yaml_text(&text(data), "fuzz.yaml", None);
 }
 
 /// `--set name=value` lines, applied in turn.
-fn param_set(data: &[u8]) {
+pub fn param_set(data: &[u8]) {
     let mut p = ParamSet::nasa_glenn();
     for line in text(data).lines() {
         let _ = p.apply_set(line);
@@ -257,15 +269,15 @@ fn pair() -> &'static gearnoise::gear::GearPair {
     })
 }
 
-fn csv_stiffness(data: &[u8]) {
+pub fn csv_stiffness(data: &[u8]) {
     let _ = StiffnessTable::from_csv_text(&text(data), pair(), "fuzz.csv");
 }
 
-fn csv_traces(data: &[u8]) {
+pub fn csv_traces(data: &[u8]) {
     let _ = ToothTraces::from_csv_text(&text(data), 28, "undulation.pinion.trace_file", "f.csv");
 }
 
-fn csv_transfer(data: &[u8]) {
+pub fn csv_transfer(data: &[u8]) {
     if let Ok(tf) = TransferFunction::from_csv_text(&text(data), "fuzz.csv") {
         for f in [0.0, 1.0, 4550.0, 1e9, f64::NAN] {
             let _ = tf.gamma(Axis::X, f);
@@ -276,7 +288,7 @@ fn csv_transfer(data: &[u8]) {
 
 /// `compare` field paths: first line the type, then one path per line, compiled and
 /// applied to the sample payload of that type when there is one.
-fn field_path(data: &[u8]) {
+pub fn field_path(data: &[u8]) {
     let t = text(data);
     let mut lines = t.lines();
     let type_name = lines.next().unwrap_or("").trim().to_string();

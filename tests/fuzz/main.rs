@@ -16,6 +16,9 @@
 mod driver;
 mod harnesses;
 
+/// The repository's root (where the harnesses' corpus files are).
+const REPO_ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
 use std::time::Duration;
 
 /// Smoke-run mutants per harness (recovering writes a bag per case: fewer).

@@ -1,0 +1,3 @@
+//! libFuzzer target of the `cdr_typed` harness (tests/fuzz/harnesses.rs).
+#![no_main]
+gearnoise_fuzz::target!(cdr_typed);

@@ -1,0 +1,3 @@
+//! libFuzzer target of the `field_path` harness (tests/fuzz/harnesses.rs).
+#![no_main]
+gearnoise_fuzz::target!(field_path);
