@@ -43,6 +43,9 @@ fn json_rows_carry_source_values_difference_and_tolerance() {
         "Section 4.6",
         "Table 4",
         "Table A.8",
+        "Table A.9",
+        "Table A.10",
+        "Table A.11",
         "Table A.2",
         "Section 5.2",
         "Table A.5",
@@ -84,4 +87,23 @@ fn json_rows_carry_source_values_difference_and_tolerance() {
         .map(|r| r["difference"].as_f64().unwrap().round())
         .collect();
     assert_eq!(diffs, [4.0, 8.0, -9.0, -5.0, -1.0]);
+    // Tables A.9–A.11: L_px and L_py at ω̄ = 1..5 each, at the table's speed.
+    for (table, rpm) in [("A.9", "2604"), ("A.10", "2044"), ("A.11", "3857")] {
+        let c = checks
+            .iter()
+            .find(|c| c["source"] == format!("Table {table}"))
+            .unwrap();
+        assert!(c["conditions"].as_str().unwrap().contains(rpm), "{c}");
+        let q: Vec<&str> = c["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["quantity"].as_str().unwrap())
+            .collect();
+        assert_eq!(q.len(), 10, "{q:?}");
+        assert!(
+            q[0].starts_with("L_px") && q[5].starts_with("L_py"),
+            "{q:?}"
+        );
+    }
 }

@@ -28,7 +28,7 @@ pub struct CheckSpec {
 const MEASURED_GAMMA_CSV: &str = include_str!("../../launch-configs/nasa_rig_transfer.csv");
 
 /// The steady-state table of `base` with `sets` applied (shooting).
-fn run(base: &ParamSet, sets: &[String]) -> Result<AnalysisReport> {
+pub(super) fn run(base: &ParamSet, sets: &[String]) -> Result<AnalysisReport> {
     let mut p = base.clone();
     for s in sets {
         p.apply_set(s)?;
@@ -127,7 +127,7 @@ fn dte_1dof(base: &ParamSet) -> Result<Vec<Sample>> {
     dte(base, "1dof-ltv", &t::DTE_1DOF_UM)
 }
 
-fn spl_levels(r: &AnalysisReport) -> Vec<(f64, f64)> {
+pub(super) fn spl_levels(r: &AnalysisReport) -> Vec<(f64, f64)> {
     r.harmonics
         .iter()
         .map(|h| h.spl_db.map_or((f64::NAN, f64::NAN), |l| (l.x, l.y)))
@@ -277,7 +277,7 @@ the scores). The damping model moves these rows by less than 2 dB.";
 
 /// Every check, in report order.
 pub fn all() -> Vec<CheckSpec> {
-    vec![
+    let mut checks = vec![
         CheckSpec {
             title: "6DOF natural frequencies, baseline bearings",
             source: "Section 2.3 text",
@@ -371,5 +371,12 @@ undulation response with the smooth-flank one, so it depends on their relative p
 tolerance 3 dB. The largest rise must be at ω̄ = N.",
             compute: sinusoidal_placement,
         },
-    ]
+    ];
+    // Tables A.9–A.11 follow Table A.8's assumed-Γ checks.
+    let at = checks
+        .iter()
+        .position(|c| c.source.starts_with("Table A.2"))
+        .unwrap_or(checks.len());
+    checks.splice(at..at, super::speeds::all());
+    checks
 }

@@ -6,10 +6,12 @@
 //!
 //! - [`thesis`]: the published numbers, with their sources.
 //! - [`checks`]: what each check computes, its tolerance and why.
+//! - [`speeds`]: the same for Tables A.9–A.11 (other speeds).
 //! - [`render`]: the text table, Markdown (`docs/validation.md`) and JSON.
 
 pub mod checks;
 pub mod render;
+pub mod speeds;
 pub mod thesis;
 
 use serde::Serialize;

@@ -48,3 +48,37 @@ pub const SINE_DLPX_DB: [f64; 3] = [4.0, 8.0, 13.0];
 
 /// The torques of the thesis's load cases, N·m (Sections 4.3, 4.5).
 pub const TORQUES_NM: [f64; 3] = [22.6, 45.2, 90.4];
+
+/// One of Tables A.9–A.11: smooth-flank L_px and L_py, dB re 20 µPa, of the
+/// 6DOF LTV model at 22.6 N·m with the assumed constant Γ (0.4/0.2 Pa/g), at
+/// a speed other than 4875 rpm.
+pub struct SpeedTable {
+    /// "Table A.9" etc.
+    pub table: &'static str,
+    pub speed_rpm: f64,
+    pub lpx_db: [f64; 5],
+    pub lpy_db: [f64; 5],
+}
+
+/// Tables A.9 (2604 rpm), A.10 (2044 rpm) and A.11 (3857 rpm), assumed Γ,
+/// smooth flanks (H_p = 0), 22.6 N·m; printed as L_px (L_py).
+pub const SPEED_TABLES: [SpeedTable; 3] = [
+    SpeedTable {
+        table: "Table A.9",
+        speed_rpm: 2604.0,
+        lpx_db: [104.0, 95.0, 110.0, 116.0, 112.0],
+        lpy_db: [95.0, 91.0, 87.0, 73.0, 63.0],
+    },
+    SpeedTable {
+        table: "Table A.10",
+        speed_rpm: 2044.0,
+        lpx_db: [77.0, 91.0, 104.0, 106.0, 109.0],
+        lpy_db: [107.0, 92.0, 86.0, 73.0, 69.0],
+    },
+    SpeedTable {
+        table: "Table A.11",
+        speed_rpm: 3857.0,
+        lpx_db: [105.0, 107.0, 116.0, 125.0, 116.0],
+        lpy_db: [89.0, 89.0, 85.0, 75.0, 73.0],
+    },
+];
