@@ -482,3 +482,26 @@ pub fn topic_payloads(path: &Path, topic: &str) -> Vec<Vec<u8>> {
         .map(|m| m.data)
         .collect()
 }
+
+/// Asserts that the bag `replayed` (a replay of `live`) holds every payload of `topic`
+/// that `live` holds, bit for bit and in order, and returns how many `live` holds (at
+/// least one). The live run may have stopped with inputs queued for a block it never
+/// computed; replay computes that one too, so the replay may hold one more.
+pub fn assert_replay_reproduces(live: &Path, replayed: &Path, topic: &str) -> usize {
+    let (live, again) = (topic_payloads(live, topic), topic_payloads(replayed, topic));
+    assert!(!live.is_empty(), "{topic}: nothing recorded live");
+    assert!(
+        again.len() >= live.len() && again.len() <= live.len() + 1,
+        "{topic}: {} replayed vs {} live",
+        again.len(),
+        live.len()
+    );
+    let same = live.iter().zip(&again).filter(|(a, b)| a == b).count();
+    assert_eq!(
+        same,
+        live.len(),
+        "{topic}: {same} of {} payloads identical",
+        live.len()
+    );
+    live.len()
+}

@@ -2,7 +2,7 @@
 //! compared offline from its recording, and replayed to the same comparisons.
 
 use super::scene::*;
-use crate::common::bags::topic_payloads;
+use crate::common::bags::assert_replay_reproduces;
 use crate::common::cli::succeeded;
 use serde_json::Value;
 
@@ -112,25 +112,7 @@ fn live_comparison_recovers_a_known_gain_counts_bad_measured_messages_and_replay
     let replayed = dir.join("replayed");
     let out = succeeded(&["replay", &bag_s, "-o", replayed.to_str().unwrap()]);
     for topic in ["/gearnoise/vibration", "/gearnoise/harmonic_comparison"] {
-        let (live, again) = (
-            topic_payloads(&bag, topic),
-            topic_payloads(&replayed, topic),
-        );
-        // The node may have stopped with inputs queued for a block it never computed;
-        // replay computes that one too.
-        assert!(
-            !live.is_empty() && again.len() >= live.len() && again.len() <= live.len() + 1,
-            "{topic}: {} replayed vs {} live",
-            again.len(),
-            live.len()
-        );
-        let same = live.iter().zip(&again).filter(|(a, b)| a == b).count();
-        assert_eq!(
-            same,
-            live.len(),
-            "{topic}: {same} of {} identical",
-            live.len()
-        );
+        assert_replay_reproduces(&bag, &replayed, topic);
     }
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("comparisons of /rig/accel"), "{text}");

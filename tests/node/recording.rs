@@ -6,7 +6,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use super::scene::*;
-use crate::common::bags::topic_payloads;
+use crate::common::bags::assert_replay_reproduces;
 use crate::common::cli::succeeded;
 use crate::common::netns::signal;
 use gearnoise::recording::BagReader;
@@ -385,30 +385,7 @@ fn replaying_a_node_recording_reproduces_its_outputs_exactly() {
     .unwrap();
     assert_eq!(first_block.sample_rate_hz, 25_600.0);
     for topic in ["/gearnoise/vibration", "/gearnoise/harmonics"] {
-        let (live, again) = (
-            topic_payloads(&bag, topic),
-            topic_payloads(&replayed, topic),
-        );
-        assert!(
-            live.len() > 50 || topic.ends_with("harmonics"),
-            "{topic}: {}",
-            live.len()
-        );
-        assert!(!live.is_empty(), "{topic}: nothing recorded live");
-        // The live run may have stopped with inputs queued for a block it never
-        // computed; replay computes that one too, so it may have one more.
-        assert!(
-            again.len() >= live.len() && again.len() <= live.len() + 1,
-            "{topic}: {} vs {}",
-            again.len(),
-            live.len()
-        );
-        let same = live.iter().zip(&again).filter(|(a, b)| a == b).count();
-        assert_eq!(
-            same,
-            live.len(),
-            "{topic}: {same} of {} payloads identical",
-            live.len()
-        );
+        let live = assert_replay_reproduces(&bag, &replayed, topic);
+        assert!(live > 50 || topic.ends_with("harmonics"), "{topic}: {live}");
     }
 }
