@@ -48,13 +48,7 @@ fn steady_input_gives_outputs_and_harmonics_converge_to_analyze() {
         harm.len()
     );
     // 10 Hz in model time: consecutive reports 100 ms apart in stamp.
-    assert!(
-        stamp_gaps(&harm)
-            .iter()
-            .all(|g| (g - 100_000_000).abs() <= 1000),
-        "{:?}",
-        stamp_gaps(&harm)
-    );
+    assert_stamped_every(&harm, 100_000_000);
     let (ax, ay) = analyze_spl(&["operating.speed_rpm=4875", "operating.torque_nm=45.2"]);
     let last = harm.last().unwrap();
     for (i, (x, y)) in ax.iter().zip(&ay).enumerate() {

@@ -46,13 +46,7 @@ fn ros_args_name_namespace_remap_parameters_and_parameter_services() {
     );
     // 5 Hz in model time: consecutive reports 200 ms apart in stamp (10 Hz: 100 ms).
     assert!(harm.len() >= 2, "{} harmonic reports", harm.len());
-    assert!(
-        stamp_gaps(&harm)
-            .iter()
-            .all(|g| (g - 200_000_000).abs() <= 1000),
-        "{:?}",
-        stamp_gaps(&harm)
-    );
+    assert_stamped_every(&harm, 200_000_000);
 
     let mut setter = scene.spawn(
         "setter",

@@ -220,6 +220,15 @@ pub fn stamp_gaps(v: &[&Value]) -> Vec<i64> {
         .collect()
 }
 
+/// Asserts that consecutive stamps of `v` are `period_ns` apart, within 1 µs.
+pub fn assert_stamped_every(v: &[&Value], period_ns: i64) {
+    let gaps = stamp_gaps(v);
+    assert!(
+        gaps.iter().all(|g| (g - period_ns).abs() <= 1000),
+        "stamp gaps, want {period_ns} ns: {gaps:?}"
+    );
+}
+
 /// The inputs the node says it received, from its stderr ("stopped after N blocks; M
 /// inputs received").
 pub fn inputs_received(node_stderr: &str) -> usize {
