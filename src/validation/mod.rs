@@ -8,8 +8,10 @@
 //! - [`checks`]: what each check computes, its tolerance and why.
 //! - [`speeds`]: the same for Tables A.9–A.11 (other speeds).
 //! - [`render`]: the text table, Markdown (`docs/validation.md`) and JSON.
+//! - [`plots`]: thesis against model per check, as charts beside the Markdown.
 
 pub mod checks;
+pub mod plots;
 pub mod render;
 pub mod speeds;
 pub mod thesis;
@@ -41,6 +43,24 @@ impl Measure {
             Measure::Percent(_) => 100.0 * (model / thesis - 1.0),
             Measure::AmplitudeDb(_) => 20.0 * (model / thesis).log10(),
             Measure::LevelDb(_) | Measure::Micrometre(_) | Measure::Harmonic => model - thesis,
+        }
+    }
+
+    /// The model values this tolerance accepts around `thesis`, (low, high)
+    /// in the quantity's own unit (what the plots draw as the tolerance band).
+    pub fn accepted(self, thesis: f64) -> (f64, f64) {
+        let t = self.tolerance();
+        match self {
+            Measure::Percent(_) => {
+                let (a, b) = (thesis * (1.0 - t / 100.0), thesis * (1.0 + t / 100.0));
+                (a.min(b), a.max(b))
+            }
+            Measure::AmplitudeDb(_) => {
+                let f = 10f64.powf(t / 20.0);
+                let (a, b) = (thesis / f, thesis * f);
+                (a.min(b), a.max(b))
+            }
+            _ => (thesis - t, thesis + t),
         }
     }
 
@@ -96,6 +116,10 @@ pub struct Row {
     /// Unit of `difference` and `tolerance`: "%", "dB", "µm" or "harmonic".
     pub difference_unit: &'static str,
     pub pass: bool,
+    /// The model values the tolerance accepts, (low, high) in the quantity's
+    /// unit ([`Measure::accepted`]; drawn by [`plots`], not in the JSON).
+    #[serde(skip)]
+    pub accepted: (f64, f64),
 }
 
 impl Row {
@@ -109,6 +133,7 @@ impl Row {
             difference,
             tolerance,
             difference_unit: s.measure.unit(),
+            accepted: s.measure.accepted(s.thesis),
             // A rounding margin below the printed resolution of the table.
             pass: difference.abs() <= tolerance + 1e-9,
         }
@@ -264,5 +289,23 @@ mod tests {
         assert!(!row(85.0, 95.1, Measure::LevelDb(10.0)).pass);
         assert!(!row(2.0, 3.0, Measure::Harmonic).pass);
         assert!(row(0.0, 0.05, Measure::Micrometre(0.1)).pass);
+    }
+
+    #[test]
+    fn the_accepted_band_ends_exactly_at_the_tolerance() {
+        for m in [
+            Measure::Percent(0.5),
+            Measure::AmplitudeDb(6.0),
+            Measure::LevelDb(2.0),
+            Measure::Micrometre(0.1),
+        ] {
+            let (lo, hi) = m.accepted(1.8);
+            assert!(lo < 1.8 && 1.8 < hi, "{m:?}");
+            for edge in [lo, hi] {
+                let d = m.difference(1.8, edge).abs();
+                assert!((d - m.tolerance()).abs() < 1e-9, "{m:?}: {d}");
+            }
+        }
+        assert_eq!(Measure::Harmonic.accepted(3.0), (3.0, 3.0));
     }
 }
