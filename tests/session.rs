@@ -463,18 +463,36 @@ fn a_speed_or_torque_too_small_to_be_real_is_rejected() {
     assert!(r[0].reason.contains("zero-padded"), "{}", r[0].reason);
 }
 
-/// A session comparing with a headerless 51.2 kHz `Float64MultiArray` on `/rig/accel`.
-fn comparing() -> ParamSet {
+/// The preset comparing `/rig/accel` of `type_name`, field `field`, at a given 51.2 kHz.
+fn comparing_with(type_name: &str, field: &str) -> ParamSet {
     let mut p = ParamSet::nasa_glenn();
     for s in [
-        "compare.measured_topic=/rig/accel",
-        "compare.measured_type=std_msgs/msg/Float64MultiArray",
-        "compare.measured_field=data",
-        "compare.sample_rate_hz=51200",
+        "compare.measured_topic=/rig/accel".to_string(),
+        format!("compare.measured_type={type_name}"),
+        format!("compare.measured_field={field}"),
+        "compare.sample_rate_hz=51200".to_string(),
     ] {
-        p.apply_set(s).unwrap();
+        p.apply_set(&s).unwrap();
     }
     p
+}
+
+/// A session comparing with a headerless 51.2 kHz `Float64MultiArray` on `/rig/accel`.
+fn comparing() -> ParamSet {
+    comparing_with("std_msgs/msg/Float64MultiArray", "data")
+}
+
+/// 0.6 s of a steady 4875 rpm, 45.2 N·m ShaftState input (one per ms), and the plain
+/// session's outputs of it up to [`END`].
+fn steady_run() -> (Vec<Received>, Vec<Emitted>) {
+    let shafts: Vec<Received> = (0..600).map(|k| shaft(T0 + k * MS, 4875.0, 45.2)).collect();
+    let plain = run(
+        &mut Session::new(&ParamSet::nasa_glenn()).unwrap(),
+        &shafts,
+        &[],
+        END,
+    );
+    (shafts, plain)
 }
 
 /// 0.6 s at a steady 4875 rpm, and as measured stream the session's own a_px × 2
@@ -484,13 +502,7 @@ fn comparing() -> ParamSet {
 fn measured_run() -> (Vec<Received>, Vec<Emitted>, u64) {
     use gearnoise::ros::{to_cdr_payload, Float64MultiArray};
     use gearnoise::session::compare::Measured;
-    let shafts: Vec<Received> = (0..600).map(|k| shaft(T0 + k * MS, 4875.0, 45.2)).collect();
-    let plain = run(
-        &mut Session::new(&ParamSet::nasa_glenn()).unwrap(),
-        &shafts,
-        &[],
-        END,
-    );
+    let (shafts, plain) = steady_run();
     let (mut measured, mut empty) = (Vec::new(), 0);
     let blocks = plain.iter().filter_map(|e| match &e.output {
         Output::Vibration(b) => Some(b),
@@ -668,4 +680,58 @@ fn replaying_a_recorded_comparison_reproduces_its_payloads() {
     };
     assert_eq!(payloads(&bag).len() as u64, report.comparisons);
     assert_eq!(payloads(&bag), payloads(&again));
+}
+
+/// A measured `VibrationBlock` stream whose blocks claim 25.6 kHz while
+/// `compare.sample_rate_hz` says 51.2 kHz: the given rate is used (the
+/// comparison still reads the +6.02 dB gain) and every such block is counted
+/// with both rates, for the node's WARN on `/diagnostics`.
+#[test]
+fn a_block_rate_the_given_sample_rate_replaces_is_counted() {
+    use gearnoise::ros::{to_cdr_payload, VibrationBlock};
+    use gearnoise::session::compare::Measured;
+    let p = comparing_with("gearnoise_msgs/msg/VibrationBlock", "accel_px");
+    let (shafts, plain) = steady_run();
+    let measured: Vec<Received> = plain
+        .iter()
+        .filter_map(|e| match &e.output {
+            Output::Vibration(b) => Some(b),
+            _ => None,
+        })
+        .map(|b| {
+            let m = VibrationBlock {
+                header: b.header.clone(),
+                sample_rate_hz: 25_600.0,
+                accel_px: b.accel_px.iter().map(|v| 2.0 * v).collect(),
+                ..VibrationBlock::default()
+            };
+            Received {
+                receive_ns: b.header.stamp.as_nanos() as u64 + 23 * MS,
+                input: Input::Measured(Measured {
+                    payload: to_cdr_payload(&m).unwrap(),
+                    stamp: Some(b.header.stamp),
+                }),
+            }
+        })
+        .collect();
+    let blocks = measured.len() as u64;
+    let mut inputs = [shafts, measured].concat();
+    inputs.sort_by_key(|r| r.receive_ns);
+    let mut session = Session::new(&p).unwrap();
+    let out = run(&mut session, &inputs, &[], END + 50 * MS);
+    let m = session.health().measured.expect("measured counters");
+    assert_eq!((m.messages, m.bad), (blocks, 0), "{m:?}");
+    assert_eq!(m.replaced_rate_blocks, blocks, "{m:?}");
+    assert_eq!(m.last_replaced_rate_hz, Some((25_600.0, 51_200.0)));
+    let comparisons: Vec<&Vec<f64>> = out
+        .iter()
+        .filter_map(|e| match &e.output {
+            Output::Comparison(c) => Some(&c.difference_db),
+            _ => None,
+        })
+        .collect();
+    assert!(comparisons.len() >= 3, "{}", comparisons.len());
+    for d in comparisons.iter().flat_map(|c| c.iter()) {
+        assert!((d - 20.0 * 2f64.log10()).abs() < 0.05, "{comparisons:?}");
+    }
 }

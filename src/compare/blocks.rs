@@ -95,7 +95,7 @@ pub fn place(blocks: &[Received]) -> Placement {
 pub const MAX_COUNT_DRIFT_NS: i64 = 250_000_000;
 
 /// Nanoseconds of `samples` samples at `fs` Hz, rounded.
-fn samples_ns(samples: u64, fs: f64) -> i64 {
+pub(crate) fn samples_ns(samples: u64, fs: f64) -> i64 {
     (samples as f64 * 1e9 / fs).round() as i64
 }
 

@@ -9,6 +9,7 @@
 //! into seconds since the session's epoch once, and its samples follow it by k / rate.
 
 use super::Session;
+use crate::compare::blocks::samples_ns;
 use crate::compare::signal::{log_time_ns, BlockCount, FieldReader, Piece, Request, Sampling};
 use crate::compare::signal::{Scaling, StreamSpec};
 use crate::compare::{unit_scale, LiveComparison};
@@ -115,6 +116,11 @@ pub struct MeasuredStats {
     pub last_bad: Option<String>,
     /// Comparisons output.
     pub comparisons: u64,
+    /// Blocks whose own `sample_rate_hz` the given `compare.sample_rate_hz` replaced
+    /// (levels and times follow the given rate).
+    pub replaced_rate_blocks: u64,
+    /// The last such block's own rate and the given rate, Hz.
+    pub last_replaced_rate_hz: Option<(f64, f64)>,
 }
 
 /// The comparison's state in a session.
@@ -127,11 +133,6 @@ pub(super) struct SessionComparison {
     /// Where headerless blocks start (node-clock ns).
     counted: BlockCount,
     stats: MeasuredStats,
-}
-
-/// ns of `samples` sample periods at `fs` Hz, rounded.
-fn periods_ns(samples: usize, fs: f64) -> i64 {
-    (samples as f64 * 1e9 / fs).round() as i64
 }
 
 impl SessionComparison {
@@ -175,6 +176,10 @@ impl SessionComparison {
             Ok(p) => p,
             Err(e) => return self.reject(&e.to_string()),
         };
+        if let (Some(own), Some(given)) = (self.config.reader.replaced_rate(), piece.rate) {
+            self.stats.replaced_rate_blocks += 1;
+            self.stats.last_replaced_rate_hz = Some((own, given));
+        }
         if let Err(e) = self.place(piece, receive_ns, epoch_ns) {
             self.reject(&e);
         }
@@ -226,7 +231,7 @@ impl SessionComparison {
         // Seconds since the epoch, converted once per message.
         let start = (t0 as i128 - epoch as i128) as f64 * 1e-9 + skip as f64 / fs;
         self.comparison.push_measured(start, fs, &values[skip..]);
-        self.last = Some(t0.saturating_add(periods_ns(values.len() - 1, fs)));
+        self.last = Some(t0.saturating_add(samples_ns(values.len() as u64 - 1, fs)));
         Ok(())
     }
 

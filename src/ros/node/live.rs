@@ -23,7 +23,7 @@ use crate::ros::{
     Clock, HarmonicComparison, HarmonicSpl, JointState, ShaftState, SurfaceProfile, Time,
     VibrationBlock,
 };
-use crate::session::compare::CompareConfig;
+use crate::session::compare::{CompareConfig, MeasuredStats};
 use crate::session::parameter_events::live_changes;
 use crate::session::record::SessionRecorder;
 use crate::session::topics::{self as qos, TopicNames};
@@ -171,7 +171,7 @@ pub fn run(
         None => None,
     };
     // Bad measured messages at the last diagnostics report.
-    let mut bad_measured_reported = 0;
+    let mut measured_reported = MeasuredStats::default();
     let spinner = SpinnerThread::start(&mut node)?;
 
     let mut poll = Poll::new().map_err(|e| Error::dds("poll", e))?;
@@ -336,7 +336,7 @@ pub fn run(
             };
             let mut d = report(Time::from_nanos(now as i64), &health, &stats, block_s);
             if let Some(measured) = &health.measured {
-                annotate(&mut d, measured, &mut bad_measured_reported);
+                annotate(&mut d, measured, &mut measured_reported);
             }
             let _ = diag_pub.publish(d.clone());
             if let Some(rec) = recorder.as_mut() {
