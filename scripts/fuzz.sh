@@ -4,6 +4,8 @@
 # harnesses is `cargo test --release --test fuzz`. See docs/fuzzing.md.
 #
 # usage: scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]   (default 300 s, every target)
+# Each target stops after FUZZ_RUNS cases (default 1000000, the goal of issue 13; -1: no
+# limit) or SECONDS_PER_TARGET, whichever comes first.
 #
 # Stable Rust: RUSTC_BOOTSTRAP=1 lets cargo-fuzz pass its nightly-only flags
 # (-Zsanitizer, -Cllvm-args for SanitizerCoverage). No sanitizer by default (FUZZ_SANITIZER=
@@ -41,7 +43,7 @@ for t in $TARGETS; do
     # -timeout: a case running 10 s is a hang.
     # shellcheck disable=SC2086
     if GEARNOISE_FUZZ_SEEDS="fuzz/corpus/$t" cargo fuzz run $FLAGS "$t" "fuzz/corpus/$t" -- \
-        -max_total_time="$SECONDS_PER" -max_len="$max_len" -timeout=10 \
+        -max_total_time="$SECONDS_PER" -runs="${FUZZ_RUNS:-1000000}" -max_len="$max_len" -timeout=10 \
         -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="fuzz/artifacts/$t/" \
         >"$log" 2>&1; then
         result=ok
@@ -53,6 +55,7 @@ for t in $TARGETS; do
     cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1)
     files=$(ls "fuzz/corpus/$t" | wc -l)
     bytes=$(du -sb "fuzz/corpus/$t" | cut -f1)
-    echo "$t: ${cases:-?} cases in ${SECONDS_PER} s, corpus $files files ($bytes bytes), $cov: $result"
+    took=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | tail -1)
+    echo "$t: ${cases:-?} cases in ${took:-$SECONDS_PER} s, corpus $files files ($bytes bytes), $cov: $result"
 done
 exit $status

@@ -17,6 +17,7 @@ pub mod error;
 pub mod excitation;
 pub mod files;
 pub mod gear;
+pub mod messages;
 pub mod pipeline;
 pub mod plots;
 pub mod recording;

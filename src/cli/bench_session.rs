@@ -7,8 +7,8 @@ use super::bench::Clock;
 use super::RecordedConfigArgs;
 use crate::config::ParamSet;
 use crate::dynamics::peer::{held_pieces, PeerPiece, PeerState, Rk4Peer};
+use crate::messages::{Header, ShaftState, Time};
 use crate::recording::BagReader;
-use crate::ros::{Header, ShaftState, Time};
 use crate::session::replay::{open_for_replay, replay_timed};
 use crate::session::{Input, InputKind, Output, Received, Session};
 

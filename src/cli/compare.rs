@@ -206,7 +206,10 @@ fn options(
             MAX_DELAY_RANGE_S,
             "s (0: no alignment)",
         )?,
-        replay: replay.is_some().then_some(params),
+        replay: replay.is_some().then_some(compare::Replay {
+            params,
+            predict: crate::session::replayed::replayed_stream,
+        }),
     };
     Ok((options, recorded))
 }

@@ -225,7 +225,7 @@ fn summary(rig: &RunUp, run: &DemoRun) -> String {
 
 /// Whether a report's order-tracking window straddles a torque step: its
 /// start (stamp − revolutions at its mean speed) is in another step than its end.
-fn mixed_torque(rig: &RunUp, report: &crate::ros::messages::HarmonicSpl) -> bool {
+fn mixed_torque(rig: &RunUp, report: &crate::messages::types::HarmonicSpl) -> bool {
     let end = (report.header.stamp.as_nanos() as u64).saturating_sub(DEMO_EPOCH_NS) as f64 * 1e-9;
     let length = f64::from(report.revolutions) * 60.0 / report.speed_rpm.max(1e-9);
     rig.step_at(end - length) != rig.step_at(end)

@@ -5,7 +5,7 @@
 
 use super::signal::{Request, StreamSpec};
 use super::CompareError;
-use crate::ros::{Extractor, MsgSet, Shape};
+use crate::messages::{Extractor, MsgSet, Shape};
 
 /// The field a block's sample rate is read from, when the type has it.
 pub const RATE_FIELD: &str = "sample_rate_hz";
@@ -62,7 +62,7 @@ impl FieldReader {
             .get(type_name)
             .ok_or_else(|| field_error(&req.spec, format!("no definition of {type_name}")))?;
         let has_stamp = spec.field("header").is_some_and(
-            |f| matches!(&f.ty.base, crate::ros::msg_schema::BaseType::Msg(t) if t.name == "Header"),
+            |f| matches!(&f.ty.base, crate::messages::msg_schema::BaseType::Msg(t) if t.name == "Header"),
         );
         let has_rate = spec.field(RATE_FIELD).is_some();
         let mut paths = vec![req.spec.field.as_str()];

@@ -8,8 +8,8 @@
 use std::collections::VecDeque;
 
 use super::report::rms_level_db;
+use crate::messages::types::{HarmonicComparison, Header, Time};
 use crate::pipeline::{OrderTracker, PhaseSample, VibrationData};
-use crate::ros::messages::{HarmonicComparison, Header, Time};
 
 /// One predicted block's phase reference.
 #[derive(Debug, Clone, Copy)]

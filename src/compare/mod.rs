@@ -14,7 +14,6 @@ pub mod order;
 pub mod plots;
 pub mod quality;
 pub mod read;
-pub mod replayed;
 pub mod report;
 pub mod signal;
 pub mod synthetic;
@@ -28,7 +27,9 @@ pub use align::{estimate_delay, Alignment};
 pub use live::LiveComparison;
 pub use order::{analyse, OrderAnalysis, OrderSettings, Window};
 pub use report::{CompareReport, SegmentBins};
-pub use signal::{read_streams, Request, Sampling, Scaling, Signal, StreamSpec, Track, G};
+pub use signal::{
+    read_streams, RawStream, Request, Sampling, Scaling, Signal, StreamSpec, Track, G,
+};
 
 /// Why a comparison cannot be made. Each message names the stream and says
 /// what was wrong and what is accepted.
@@ -179,10 +180,20 @@ pub struct CompareOptions {
     pub bins: SegmentBins,
     /// Lags searched for the offset, ±s (0: no alignment).
     pub max_delay_s: f64,
-    /// Predict by replaying the model with these parameters on the run
-    /// (the field of `predicted` picks the block array) instead of reading
-    /// the recorded `predicted` stream.
-    pub replay: Option<crate::config::ParamSet>,
+    /// Predict by replaying the model on the run instead of reading the
+    /// recorded `predicted` stream.
+    pub replay: Option<Replay>,
+}
+
+/// The prediction of `compare --replay`.
+#[derive(Debug, Clone)]
+pub struct Replay {
+    /// The parameters the model runs on.
+    pub params: crate::config::ParamSet,
+    /// Replays the bag at the path with the parameters and returns the named
+    /// field of every vibration block (the field of `predicted`, e.g. `accel_px`):
+    /// `crate::session::replayed::replayed_stream`, from the layer above.
+    pub predict: fn(&Path, &crate::config::ParamSet, &str) -> Result<RawStream, CompareError>,
 }
 
 /// The first topic of the bag of type `type_name`, if any.
@@ -215,7 +226,7 @@ pub fn compare_warned(
     }
     let mut raw = read_streams(path, &requests)?;
     let predicted_raw = match &options.replay {
-        Some(params) => replayed::replayed_stream(path, params, &options.predicted.spec.field)?,
+        Some(r) => (r.predict)(path, &r.params, &options.predicted.spec.field)?,
         None => raw.pop().unwrap_or_default(),
     };
     // Seconds count from the whole second at or before the first stamp.
@@ -231,8 +242,14 @@ pub fn compare_warned(
         warnings.extend(s.warnings.iter().cloned());
         Ok::<_, CompareError>(s)
     };
-    let measured = signal_of(&raw[0], options.measured.sampling.sample_rate_hz)?;
+    // Each raw stream is dropped once it is a signal: at most three streams of
+    // samples are held at a time (two raw, one placed; then one raw, two placed).
+    let measured = signal_of(
+        &std::mem::take(&mut raw[0]),
+        options.measured.sampling.sample_rate_hz,
+    )?;
     let predicted = signal_of(&predicted_raw, options.predicted.sampling.sample_rate_hz)?;
+    drop(predicted_raw);
     let speed = match options.tacho_pulses_per_rev {
         Some(n) => signal::tacho_speed(
             &signal_of(&raw[1], options.speed.sampling.sample_rate_hz)?,

@@ -147,6 +147,8 @@ pub fn read_streams(path: &Path, requests: &[Request]) -> Result<Vec<RawStream>,
         }
     }
     for ((stream, r), req) in out.iter_mut().zip(&replaced).zip(requests) {
+        // The growth slack of an hour at 51.2 kHz is up to 1.5 GB per stream.
+        stream.values.shrink_to_fit();
         stream
             .notes
             .extend(r.line(&stream.name, req.sampling.sample_rate_hz));

@@ -14,11 +14,11 @@ use crate::config::ParamSet;
 use crate::demo::RunUp;
 use crate::error::Result;
 use crate::excitation::undulation::rng::{ln, Xoshiro256StarStar};
+use crate::messages::types::{SHAFT_STATE, VIBRATION_BLOCK};
+use crate::messages::{ros2msg_schema, to_cdr_payload, CDR_LE_HEADER};
+use crate::pipeline::convert::{shaft_state, vibration_block};
 use crate::pipeline::{BlockOutcome, DriveSample, Pipeline, PipelineSettings, VibrationData};
 use crate::recording::{BagSummary, BagWriter, TopicSpec, WriterOptions};
-use crate::ros::convert::{shaft_state, vibration_block};
-use crate::ros::messages::{SHAFT_STATE, VIBRATION_BLOCK};
-use crate::ros::{ros2msg_schema, to_cdr_payload, CDR_LE_HEADER};
 use crate::session::topics;
 
 /// Topic of the recorded drive.
@@ -28,7 +28,7 @@ pub const VIBRATION_TOPIC: &str = "/gearnoise/vibration";
 
 /// `ros2msg` schema text of `std_msgs/msg/Float32MultiArray` with its dependencies.
 pub fn float32_multi_array_schema() -> String {
-    let sep = crate::ros::msg_schema::SCHEMA_SEPARATOR;
+    let sep = crate::messages::msg_schema::SCHEMA_SEPARATOR;
     format!(
         "MultiArrayLayout layout\nfloat32[] data\n{sep}\nMSG: std_msgs/MultiArrayLayout\nMultiArrayDimension[] dim\nuint32 data_offset\n{sep}\nMSG: std_msgs/MultiArrayDimension\nstring label\nuint32 size\nuint32 stride\n"
     )
@@ -127,7 +127,7 @@ pub fn delayed_with_noise(samples: &[f64], delay: usize, noise_rms: f64, seed: u
 }
 
 /// Empties every array of `msg` but `accel_px`.
-fn keep_only_px(msg: &mut crate::ros::VibrationBlock) {
+fn keep_only_px(msg: &mut crate::messages::VibrationBlock) {
     for v in [
         &mut msg.accel_py,
         &mut msg.accel_gx,
@@ -220,7 +220,8 @@ pub fn write_bag_recording(
         type_name,
         schema_text,
     };
-    let schema = |t: &crate::ros::RosTypeName| ros2msg_schema(&t.ros2_name()).unwrap_or_default();
+    let schema =
+        |t: &crate::messages::RosTypeName| ros2msg_schema(&t.ros2_name()).unwrap_or_default();
     let shaft = w.add_topic(&spec(
         SHAFT_TOPIC,
         SHAFT_STATE.ros2_name(),
@@ -244,7 +245,7 @@ pub fn write_bag_recording(
         ))?,
     };
     let ns = |t: f64| (t.max(0.0) * 1e9).round() as u64;
-    let cdr = |r: crate::ros::RosResult<Vec<u8>>| {
+    let cdr = |r: crate::messages::RosResult<Vec<u8>>| {
         r.map_err(|e| crate::Error::Unsupported(format!("CDR: {e}")))
     };
     let mut d = 0;

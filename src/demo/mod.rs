@@ -5,8 +5,8 @@ pub mod rig;
 
 use crate::config::ParamSet;
 use crate::error::Result;
-use crate::ros::convert::shaft_state;
-use crate::ros::{HarmonicSpl, Time};
+use crate::messages::{HarmonicSpl, Time};
+use crate::pipeline::convert::shaft_state;
 use crate::session::record::SessionRecorder;
 use crate::session::replay::feed;
 use crate::session::{Emitted, Input, Output, Received, Session};

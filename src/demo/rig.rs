@@ -1,8 +1,8 @@
 //! The built-in simulated test rig of the demo: a run-up 1000 → 5000 rpm with
 //! torque steps 22.6 / 45.2 / 90.4 N·m and a surface-profile change mid-run.
 
+use crate::messages::{Header, SurfaceProfile, Time};
 use crate::pipeline::DriveSample;
-use crate::ros::{Header, SurfaceProfile, Time};
 
 /// The demo drive cycle.
 #[derive(Debug, Clone, PartialEq)]

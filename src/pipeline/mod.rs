@@ -2,6 +2,7 @@
 //! levels. Shared by the ROS node, replay and the demo, so that all three give
 //! the same outputs for the same inputs.
 
+pub mod convert;
 pub mod inputs;
 pub mod order_tracking;
 pub mod runner;

@@ -7,8 +7,8 @@ use std::sync::atomic::{AtomicU32, Ordering};
 
 use super::{DrivePoint, RunReport, MAX_CHART_POINTS};
 use crate::error::{Error, Result};
+use crate::messages::HarmonicSpl;
 use crate::plots::{campbell, fmt_number, line_chart_marked, Marker, Series};
-use crate::ros::HarmonicSpl;
 
 /// A temporary folder for the drawn files, removed on drop.
 struct Scratch(PathBuf);

@@ -22,10 +22,10 @@ use crate::config::ParamSet;
 use crate::dynamics::lti::natural_frequencies;
 use crate::dynamics::GearSystem;
 use crate::error::{Error, Result};
-use crate::recording::BagReader;
-use crate::ros::{
+use crate::messages::{
     DiagnosticStatus, HarmonicComparison, HarmonicSpl, JointState, RosMessage, ShaftState,
 };
+use crate::recording::BagReader;
 use crate::session::replay::replay_timed;
 use crate::session::{InputKind, Output};
 

@@ -8,11 +8,11 @@ use serde::de::DeserializeOwned;
 
 use super::{DrivePoint, StatusSummary};
 use crate::error::{Error, Result};
-use crate::recording::{BagMessage, BagReader};
-use crate::ros::{
+use crate::messages::{
     from_cdr_payload, Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl, JointState,
     RosMessage, ShaftState, SurfaceProfile, VibrationBlock,
 };
+use crate::recording::{BagMessage, BagReader};
 
 /// One topic of the bag.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -80,7 +80,7 @@ fn is_gearnoise_type(type_name: &str) -> bool {
         HarmonicComparison::TYPE,
         DiagnosticArray::TYPE,
         Clock::TYPE,
-        crate::ros::ParameterEvent::TYPE,
+        crate::messages::ParameterEvent::TYPE,
     ]
     .iter()
     .any(|t| t.short_name() == norm)
@@ -114,7 +114,7 @@ impl RunData {
     }
 }
 
-fn of_type(type_name: &str, t: &crate::ros::RosTypeName) -> bool {
+fn of_type(type_name: &str, t: &crate::messages::RosTypeName) -> bool {
     type_name.replace("/msg/", "/") == t.short_name()
 }
 
@@ -149,7 +149,7 @@ pub fn read(reader: &BagReader, input: &Path) -> Result<RunData> {
             .collect(),
         ..RunData::default()
     };
-    let first_of = |t: &crate::ros::RosTypeName| {
+    let first_of = |t: &crate::messages::RosTypeName| {
         reader
             .topics()
             .iter()
@@ -203,7 +203,7 @@ pub fn read(reader: &BagReader, input: &Path) -> Result<RunData> {
 fn add_status(
     run: &mut RunData,
     index: &mut BTreeMap<String, usize>,
-    status: crate::ros::DiagnosticStatus,
+    status: crate::messages::DiagnosticStatus,
     time_s: f64,
 ) {
     let level = usize::from(status.level.min(3));

@@ -91,7 +91,11 @@ pub(super) fn comparison(out: &mut String, r: &RunReport, charts: &[Chart]) {
     out.push_str("</section>\n");
 }
 
-fn recorded_comparison(out: &mut String, topic: &str, windows: &[crate::ros::HarmonicComparison]) {
+fn recorded_comparison(
+    out: &mut String,
+    topic: &str,
+    windows: &[crate::messages::HarmonicComparison],
+) {
     let _ = write!(
         out,
         "<p class=\"note\">Recorded live by the node on <code>{}</code>: {} windows; rms levels \
@@ -105,7 +109,7 @@ fn recorded_comparison(out: &mut String, topic: &str, windows: &[crate::ros::Har
         .max()
         .unwrap_or(0)
         .min(200);
-    let mean_db = |pick: &dyn Fn(&crate::ros::HarmonicComparison) -> Option<f64>| {
+    let mean_db = |pick: &dyn Fn(&crate::messages::HarmonicComparison) -> Option<f64>| {
         crate::compare::report::level_db(
             windows
                 .iter()

@@ -15,8 +15,8 @@ use crate::compare::signal::{Scaling, StreamSpec};
 use crate::compare::{unit_scale, LiveComparison};
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
+use crate::messages::{ros2msg_schema, HarmonicComparison, Header, Time};
 use crate::pipeline::VibrationData;
-use crate::ros::{ros2msg_schema, HarmonicComparison, Header, Time};
 use crate::snippet::{snippet, MAX_QUOTE_BYTES};
 
 /// The predicted channels `compare.predicted_field` may name, in [`LiveComparison`] order.
@@ -269,7 +269,7 @@ impl Session {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ros::Shape;
+    use crate::messages::Shape;
 
     fn config(sets: &[&str]) -> Result<Option<CompareConfig>> {
         let mut p = ParamSet::nasa_glenn();

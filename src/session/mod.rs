@@ -23,6 +23,7 @@ pub mod parameter_events;
 pub mod record;
 pub mod recorded_params;
 pub mod replay;
+pub mod replayed;
 pub mod topics;
 
 use std::collections::{BTreeMap, VecDeque};
@@ -30,13 +31,13 @@ use std::collections::{BTreeMap, VecDeque};
 use self::compare::{CompareConfig, Measured, MeasuredStats, SessionComparison};
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
-use crate::pipeline::{
-    BlockOutcome, DriveSample, InputLimits, Interpolation, Pipeline, PipelineSettings,
-};
-use crate::ros::convert::{harmonic_spl, surface_from_profile, vibration_block};
-use crate::ros::{
+use crate::messages::{
     from_cdr_payload, HarmonicComparison, HarmonicSpl, JointState, ParameterEvent, RosMessage,
     ShaftState, SurfaceProfile, Time, VibrationBlock,
+};
+use crate::pipeline::convert::{harmonic_spl, surface_from_profile, vibration_block};
+use crate::pipeline::{
+    BlockOutcome, DriveSample, InputLimits, Interpolation, Pipeline, PipelineSettings,
 };
 use crate::snippet::{snippet, MAX_NAME_BYTES, MAX_QUOTE_BYTES};
 
@@ -146,7 +147,7 @@ impl InputKind {
     }
 
     /// The input in a CDR payload of this kind.
-    pub fn decode(self, payload: &[u8]) -> crate::ros::RosResult<Input> {
+    pub fn decode(self, payload: &[u8]) -> crate::messages::RosResult<Input> {
         Ok(match self {
             InputKind::Shaft => Input::Shaft(from_cdr_payload(payload)?),
             InputKind::Joint => Input::Joint(from_cdr_payload(payload)?),

@@ -5,7 +5,7 @@
 
 use super::{Session, SessionSettings};
 use crate::config::ParamSet;
-use crate::ros::{Parameter, ParameterEvent, ParameterValue, Time};
+use crate::messages::{Parameter, ParameterEvent, ParameterValue, Time};
 
 /// Parameters that may change while the node runs (they only bound accepted
 /// inputs); everything else is fixed when the model is built.

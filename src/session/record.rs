@@ -9,11 +9,11 @@ use super::topics::{self, TopicNames, TopicQos};
 use super::{Emitted, Input, Output, Received};
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
-use crate::recording::{BagSummary, BagWriter, Split, TopicId, TopicSpec, WriterOptions};
-use crate::ros::{
+use crate::messages::{
     ros2msg_schema, to_cdr_payload, Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl,
     JointState, ParameterEvent, RosMessage, ShaftState, SurfaceProfile, Time, VibrationBlock,
 };
+use crate::recording::{BagSummary, BagWriter, Split, TopicId, TopicSpec, WriterOptions};
 
 /// The bag of one session: every input as received (log time = receive time)
 /// and every output (log time = when it was published, or its due time in

@@ -20,8 +20,8 @@ use std::path::Path;
 
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
+use crate::messages::{from_cdr_payload, ros2msg_schema, to_cdr_payload, RosMessage, StringMsg};
 use crate::recording::{BagReader, ReadOptions, TopicSpec};
-use crate::ros::{from_cdr_payload, ros2msg_schema, to_cdr_payload, RosMessage, StringMsg};
 
 /// Name of the MCAP metadata record holding the parameters.
 pub const PARAMETERS_RECORD: &str = "gearnoise/parameters";

@@ -20,8 +20,8 @@ use crate::compare::signal::log_time_ns;
 use crate::config::ParamSet;
 use crate::dynamics::simulator::BuildClock;
 use crate::error::{Error, Result};
+use crate::messages::{JointState, MsgSet, RosMessage, ShaftState, Time};
 use crate::recording::{BagReader, BagSummary, ReadOptions};
-use crate::ros::{JointState, MsgSet, RosMessage, ShaftState, Time};
 
 /// What a replay did.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,14 +8,20 @@ use super::common::cli::run;
 use super::epoch::assert_levels;
 use super::known::{Case, Shape, Speed, HARMONICS};
 use serde_json::Value as Json;
+use std::process::{Command, Output, Stdio};
 
 /// Runs `case` and checks its known answer; returns the report.
 fn check(case: &Case, tol_db: f64) -> Json {
+    check_run(case, tol_db, run)
+}
+
+/// [`check`], with `compare` run by `run_compare`.
+fn check_run(case: &Case, tol_db: f64, run_compare: impl FnOnce(&[&str]) -> Output) -> Json {
     let dir = tempfile::tempdir().unwrap();
     let bag = case.write(dir.path());
     let args = case.args(&bag);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let out = run(&args);
+    let out = run_compare(&args);
     assert!(
         out.status.success(),
         "{case:?}: {}",
@@ -201,4 +207,63 @@ fn live_comparison_levels_are_rms() {
     for db in [c.measured_db[0], c.predicted_db[0]] {
         assert!((db - want).abs() < 0.01, "{db} dB, want {want}");
     }
+}
+
+/// `gearnoise ARGS` with its peak resident memory (VmHWM, read from /proc every
+/// 20 ms while it runs; the last reading before it exits holds the peak), MB.
+fn run_measuring_memory(args: &[&str]) -> (Output, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let stdout = dir.path().join("stdout");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gearnoise"))
+        .args(args)
+        .stdout(std::fs::File::create(&stdout).unwrap())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let status = format!("/proc/{}/status", child.id());
+    let mut peak_kb = 0u64;
+    while child.try_wait().unwrap().is_none() {
+        let hwm = std::fs::read_to_string(&status).ok().and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("VmHWM:"))?.to_string();
+            line.split_whitespace().nth(1)?.parse::<u64>().ok()
+        });
+        peak_kb = peak_kb.max(hwm.unwrap_or(0));
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let mut out = child.wait_with_output().unwrap();
+    out.stdout = std::fs::read(&stdout).unwrap();
+    (out, peak_kb as f64 / 1024.0)
+}
+
+/// An hour at 51.2 kHz with 2026 epoch stamps, end to end (issue 14 item 2): 190 M
+/// samples per stream in headerless f32 blocks with receive jitter, two lost blocks
+/// and a 40-block pause of the publisher; every window within 0.01 dB, the delay
+/// within 0.05 samples. Not in CI (a 2.3 GB bag, several GB of memory, minutes on
+/// one core; `hour.rs` checks the time base of an hour there): run by
+/// `scripts/compare-hour.sh`, which prints compare's time and peak memory.
+#[test]
+#[ignore = "an hour at 51.2 kHz: run by scripts/compare-hour.sh"]
+fn an_hour_at_51_2_khz_with_2026_stamps_end_to_end() {
+    let mut case = Case::new(Shape::F32Blocks, 51_200.0);
+    // 10-revolution windows at ≈ 5 100 rpm: 28 800 windows ≈ 3 700 s.
+    case.windows = 28_800;
+    case.delay = 2.75;
+    case.dropped = vec![100_000, 250_001];
+    case.restart = Some((300_000, 40));
+    let mut measured = (0.0, 0.0);
+    let started = std::time::Instant::now();
+    let report = check_run(&case, 0.01, |args| {
+        let t = std::time::Instant::now();
+        let (out, peak_mb) = run_measuring_memory(args);
+        measured = (t.elapsed().as_secs_f64(), peak_mb);
+        out
+    });
+    println!(
+        "hour: {} windows ({} skipped for gaps), compare {:.1} s wall, peak RSS {:.0} MB; whole test {:.1} s",
+        report["windows"],
+        report["skipped_gaps"],
+        measured.0,
+        measured.1,
+        started.elapsed().as_secs_f64()
+    );
 }

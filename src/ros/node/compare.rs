@@ -11,7 +11,7 @@ use super::topics::subscription;
 use crate::compare::short_number;
 use crate::compare::signal::RATE_FIELD;
 use crate::error::{Error, Result};
-use crate::ros::{
+use crate::messages::{
     to_cdr_payload, AccelStamped, DiagnosticArray, DiagnosticStatus, Float64MultiArray, Imu,
     KeyValue, RosMessage, Time, VibrationBlock,
 };

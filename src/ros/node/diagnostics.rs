@@ -4,7 +4,7 @@
 
 use std::time::Duration;
 
-use crate::ros::{DiagnosticArray, DiagnosticStatus, Header, KeyValue, Time};
+use crate::messages::{DiagnosticArray, DiagnosticStatus, Header, KeyValue, Time};
 use crate::session::{Health, Rejected};
 use crate::snippet::{snippet, MAX_NAME_BYTES, MAX_QUOTE_BYTES};
 

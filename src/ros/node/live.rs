@@ -18,11 +18,11 @@ use super::topics::{publisher, subscription, wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
-use crate::recording::BagSummary;
-use crate::ros::{
+use crate::messages::{
     Clock, HarmonicComparison, HarmonicSpl, JointState, ShaftState, SurfaceProfile, Time,
     VibrationBlock,
 };
+use crate::recording::BagSummary;
 use crate::session::compare::{CompareConfig, MeasuredStats};
 use crate::session::parameter_events::live_changes;
 use crate::session::record::SessionRecorder;
@@ -158,7 +158,7 @@ pub fn run(
     };
     let vib_pub = publisher::<VibrationBlock>(&mut node, &names.vibration, qos::vibration_qos())?;
     let harm_pub = publisher::<HarmonicSpl>(&mut node, &names.harmonics, qos::harmonics_qos())?;
-    let diag_pub = publisher::<crate::ros::DiagnosticArray>(
+    let diag_pub = publisher::<crate::messages::DiagnosticArray>(
         &mut node,
         &names.diagnostics,
         qos::diagnostics_qos(),

@@ -7,7 +7,7 @@ use ros2_client::{Node, NodeName, NodeOptions, Publisher};
 use super::topics::{publisher, wait_for_discovery, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
-use crate::ros::{HarmonicSpl, VibrationBlock};
+use crate::messages::{HarmonicSpl, VibrationBlock};
 use crate::session::topics::{self as qos, TopicNames};
 use crate::session::{Emitted, Output};
 

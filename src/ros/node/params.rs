@@ -28,7 +28,7 @@ pub fn to_ros(v: &Value) -> ParameterValue {
 /// A ROS 2 parameter value in the YAML flow syntax `--set` takes (the same
 /// rule a recorded parameter event is applied with).
 pub fn to_flow(v: &ParameterValue) -> Result<String, String> {
-    crate::ros::ParameterValue::from(v).to_flow()
+    crate::messages::ParameterValue::from(v).to_flow()
 }
 
 /// `params` with `name` set to `value`, or why that is not accepted.

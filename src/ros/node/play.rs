@@ -21,8 +21,8 @@ use ros2_client::{NodeName, NodeOptions, Publisher};
 use super::topics::{publisher, wait_for_discovery, wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
+use crate::messages::{from_cdr_payload, Clock, JointState, ShaftState, SurfaceProfile, Time};
 use crate::recording::BagReader;
-use crate::ros::{from_cdr_payload, Clock, JointState, ShaftState, SurfaceProfile, Time};
 use crate::session::topics as qos;
 use crate::session::InputKind;
 
@@ -224,7 +224,7 @@ fn send_all(
             rate: opts.rate,
         });
         let stamp = |t: Time| restamp.map_or(t, |r| r.apply(t));
-        let bad = |e: crate::ros::RosError| {
+        let bad = |e: crate::messages::RosError| {
             Error::recording(input, None, format!("topic {}: {e}", m.topic.topic))
         };
         let ok = match p {

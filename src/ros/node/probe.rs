@@ -20,7 +20,7 @@ use super::topics::{
 use super::DdsEnv;
 use crate::config::Value;
 use crate::error::{Error, Result};
-use crate::ros::{
+use crate::messages::{
     DiagnosticArray, Float64MultiArray, HarmonicComparison, HarmonicSpl, Header, JointState,
     ShaftState, SurfaceProfile, Time, VibrationBlock,
 };

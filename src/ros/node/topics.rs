@@ -8,7 +8,7 @@ use ros2_client::qos::{Durability, History, Reliability, WhenFull};
 use ros2_client::{Name, Node, Publisher, QosProfile, Subscription};
 
 use crate::error::{Error, Result};
-use crate::ros::RosMessage;
+use crate::messages::RosMessage;
 use crate::session::topics::TopicQos;
 
 /// The ros2-client QoS of a [`TopicQos`]. Reliable writers never block the loop: a full

@@ -1,7 +1,7 @@
 //! Pipeline data ↔ ROS messages. Pure conversions shared by the node, the
 //! recorder, replay and the demo.
 
-use super::messages::{
+use crate::messages::{
     HarmonicLevel as HarmonicLevelMsg, HarmonicSpl, Header, ShaftState, Time, VibrationBlock,
 };
 use crate::pipeline::{DriveSample, HarmonicReport, VibrationData};
@@ -96,13 +96,13 @@ pub fn harmonic_spl(r: &HarmonicReport) -> HarmonicSpl {
 /// errors name the parameter, e.g. `undulation.pinion.phases_rad`.
 pub fn surface_from_profile(
     base: &crate::config::ParamSet,
-    msg: &super::messages::SurfaceProfile,
+    msg: &crate::messages::SurfaceProfile,
 ) -> crate::Result<crate::excitation::ToothSurface> {
     use crate::excitation::undulation::ToothTraces;
     use crate::excitation::{Coordinate, GearSide, ToothSurface};
     let side = match msg.gear {
-        super::messages::SurfaceProfile::PINION => GearSide::Pinion,
-        super::messages::SurfaceProfile::GEAR => GearSide::Gear,
+        crate::messages::SurfaceProfile::PINION => GearSide::Pinion,
+        crate::messages::SurfaceProfile::GEAR => GearSide::Gear,
         other => {
             return Err(crate::Error::invalid(
                 "gear",

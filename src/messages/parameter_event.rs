@@ -6,7 +6,7 @@
 use ros2_client::Message;
 use serde::{Deserialize, Serialize};
 
-use super::messages::{RosMessage, RosTypeName, Time};
+use super::types::{RosMessage, RosTypeName, Time};
 use crate::config::Value;
 
 /// `rcl_interfaces/msg/ParameterEvent`.

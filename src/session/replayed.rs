@@ -1,17 +1,18 @@
-//! The predicted stream by replaying the model on the recorded run
-//! ([`crate::session::replay::replay_bag`]): the fresh `VibrationBlock`
-//! outputs, with the field picked by the same path extractor as a recorded
-//! stream.
+//! The predicted stream of `gearnoise compare --replay`, by replaying the model on
+//! the recorded run ([`super::replay::replay_bag`]): the fresh `VibrationBlock`
+//! outputs, with the field picked by the same path extractor as a recorded stream.
+//! It lives here, above `compare`, and reaches the comparison as the
+//! [`crate::compare::Replay::predict`] of its options, so `compare` needs no session.
 
 use std::path::Path;
 
-use super::signal::{RawStream, StreamSpec};
-use super::CompareError;
+use super::replay::replay_bag;
+use super::Output;
+use crate::compare::signal::{RawStream, StreamSpec};
+use crate::compare::CompareError;
 use crate::config::ParamSet;
-use crate::ros::messages::VIBRATION_BLOCK;
-use crate::ros::{to_cdr_payload, Extractor, MsgSet, Shape};
-use crate::session::replay::replay_bag;
-use crate::session::Output;
+use crate::messages::types::VIBRATION_BLOCK;
+use crate::messages::{to_cdr_payload, Extractor, MsgSet, Shape};
 
 /// Replays the bag at `path` with `params` and returns `field` of every
 /// vibration block (e.g. `accel_px`), named `replay:<field>`.
