@@ -470,3 +470,20 @@ fn modes_command_rejects_a_bad_set_with_one_line() {
         assert!(out.stdout.is_empty());
     }
 }
+
+/// The mode solver's work is bounded: a non-finite mesh stiffness (which no
+/// validated parameter set gives) returns NaN frequencies for the three
+/// coupled modes at once instead of iterating without end, and the uncoupled
+/// ones stay as they were.
+#[test]
+fn a_non_finite_stiffness_gives_nan_modes_not_a_hang() {
+    let mut s = system(&[]);
+    let good = SixDofModes::of(&s).omega;
+    s.mesh.mean_stiffness = f64::NAN;
+    let bad = SixDofModes::of(&s).omega;
+    let finite: Vec<f64> = bad.iter().copied().filter(|w| !w.is_nan()).collect();
+    assert_eq!(finite.len(), 3, "{bad:?}");
+    for w in finite {
+        assert!(good.contains(&w), "{w} not in {good:?}");
+    }
+}

@@ -30,6 +30,9 @@ pub struct SixDofModes {
     pub shapes: Matrix6<f64>,
 }
 
+/// Iterations of the 3×3 symmetric eigen-solver before it gives up.
+const MAX_SWEEPS: usize = 1000;
+
 impl SixDofModes {
     /// Solve the undamped symmetric problem of `system`.
     pub fn of(system: &GearSystem) -> Self {
@@ -64,15 +67,26 @@ impl SixDofModes {
         let k3 =
             Matrix3::from_diagonal(&Vector3::new(b.kx_p, 0.0, b.kx_g)) + bv * bv.transpose() * k;
         let scaled = Matrix3::from_fn(|i, j| scale[i] * k3[(i, j)] * scale[j]);
-        let eig = SymmetricEigen::new(scaled);
+        // Bounded work: a finite 3×3 converges in a few sweeps; only non-finite
+        // entries (which validated parameters cannot give) could keep it going, and
+        // then the three frequencies come out NaN instead of a hang.
+        let (values, vectors) = match SymmetricEigen::try_new(scaled, f64::EPSILON, MAX_SWEEPS) {
+            Some(eig) => (eig.eigenvalues, eig.eigenvectors),
+            None => (Vector3::repeat(f64::NAN), Matrix3::identity()),
+        };
         for r in 0..3 {
-            let z = eig.eigenvectors.column(r).component_mul(&scale);
+            let z = vectors.column(r).component_mul(&scale);
             let mut phi = Vector6::zeros();
             phi[XP] = z[0];
             phi[TP] = z[1] * rp / jp;
             phi[TG] = -z[1] * rg / jg;
             phi[XG] = z[2];
-            modes.push((eig.eigenvalues[r].max(0.0).sqrt(), phi));
+            let w = if values[r].is_nan() {
+                f64::NAN
+            } else {
+                values[r].max(0.0).sqrt()
+            };
+            modes.push((w, phi));
         }
 
         modes.sort_by(|a, b| a.0.total_cmp(&b.0));
