@@ -1,31 +1,24 @@
 //! gearnoise: a virtual sensor for spur-gear structure-borne noise.
 //!
+//! This crate is the application layer: the CLI ([`cli`]), the ROS 2 node
+//! ([`ros`]), charts ([`plots`]), reports and the thesis validation. It
+//! stands on the workspace crates under `crates/` (docs/architecture.md
+//! shows the layers), whose modules it re-exports under their old names, so
+//! `gearnoise::dynamics`, `gearnoise::session`, … are the paths to use.
+//!
 //! The physics is described in `docs/model.md` (section numbers are cited in
-//! the docs of each item). The model is pure: explicit state and parameters in,
-//! results out; no I/O, clocks or globals inside `gear`, `excitation` and
-//! `acoustics`.
+//! the docs of each item).
 #![forbid(unsafe_code)]
 
-pub mod acoustics;
-pub mod analysis;
+pub use gearnoise_core::{config, error, files, snippet, Error, Result};
+pub use gearnoise_messages as messages;
+pub use gearnoise_model::{acoustics, analysis, dynamics, excitation, gear};
+pub use gearnoise_recording as recording;
+pub use gearnoise_session::{compare, demo, pipeline, session};
+
 pub mod cli;
-pub mod compare;
-pub mod config;
-pub mod demo;
-pub mod dynamics;
-pub mod error;
-pub mod excitation;
-pub mod files;
-pub mod gear;
-pub mod messages;
-pub mod pipeline;
 pub mod plots;
-pub mod recording;
 pub mod reports;
 pub mod ros;
 pub mod run_report;
-pub mod session;
-pub mod snippet;
 pub mod validation;
-
-pub use error::{Error, Result};

@@ -7,11 +7,11 @@ use clap::Args;
 
 use super::RecordedConfigArgs;
 use crate::compare::{
-    self, check_option, plots::write_plots, unit_scale, CompareError, CompareOptions,
-    OrderSettings, Request, Sampling, Scaling, SegmentBins, StreamSpec, MAX_DELAY_RANGE_S,
-    SAMPLE_RATE_RANGE_HZ, SENSITIVITY_RANGE, SPEED_BIN_RANGE_RPM, SPEED_VARIATION_RANGE,
-    TACHO_PULSES_RANGE, TORQUE_BIN_RANGE_NM,
+    self, check_option, unit_scale, CompareError, CompareOptions, OrderSettings, Request, Sampling,
+    Scaling, SegmentBins, StreamSpec, MAX_DELAY_RANGE_S, SAMPLE_RATE_RANGE_HZ, SENSITIVITY_RANGE,
+    SPEED_BIN_RANGE_RPM, SPEED_VARIATION_RANGE, TACHO_PULSES_RANGE, TORQUE_BIN_RANGE_NM,
 };
+use crate::plots::compare::write_plots;
 use crate::session::recorded_params::RecordSource;
 
 #[derive(Debug, Args)]

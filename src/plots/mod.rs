@@ -18,6 +18,7 @@
 
 mod charts;
 mod colour;
+pub mod compare;
 mod frame;
 mod heat;
 mod lines;

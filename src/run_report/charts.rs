@@ -1,5 +1,5 @@
 //! The page's charts, drawn by [`crate::plots`] (and the comparison's by
-//! [`crate::compare::plots`]) into a private temporary folder and inlined as
+//! [`crate::plots::compare`]) into a private temporary folder and inlined as
 //! `<svg>` elements: the page then needs no file beside it.
 
 use std::path::{Path, PathBuf};
@@ -221,7 +221,7 @@ pub fn charts(report: &RunReport) -> Result<Vec<Chart>> {
 fn comparison_charts(report: &RunReport, dir: &Path, out: &mut Vec<Chart>) -> Result<()> {
     match &report.comparison {
         super::Comparison::Engine { report: r, .. } => {
-            let paths = crate::compare::plots::write_plots(r, &dir.join("compare"))?;
+            let paths = crate::plots::compare::write_plots(r, &dir.join("compare"))?;
             for stem in ["order_tracks", "difference_map"] {
                 if let Some(p) = paths.iter().find(|p| {
                     p.file_name()

@@ -30,7 +30,11 @@ fn known(type_name: &str) -> RosResult<TypeName> {
 
 macro_rules! embed {
     ($package:literal, $name:literal, $path:literal) => {
-        ($package, $name, include_str!(concat!("../../msgs/", $path)))
+        (
+            $package,
+            $name,
+            include_str!(concat!("../../../msgs/", $path)),
+        )
     };
 }
 

@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use super::report::CompareReport;
+use super::{heat_map_cells, Cell, ColourScale, LineChart, Series, Style};
+use crate::compare::CompareReport;
 use crate::config::registry::axis_label;
 use crate::error::{Error, Result};
-use crate::plots::{heat_map_cells, Cell, ColourScale, LineChart, Series, Style};
 
 /// The y label of every level chart: what the levels are (report.rs).
 const LEVEL_LABEL: &str = "acceleration level, rms [dB re 1 µm/s²]";

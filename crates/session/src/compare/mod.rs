@@ -2,7 +2,8 @@
 //! read any recorded stream by `TOPIC:FIELD` ([`signal`]), estimate and
 //! remove the time offset ([`align`]), order-analyse both on the mesh phase
 //! from the recorded speed ([`order`]), and report per mesh harmonic and per
-//! operating segment ([`report`], [`plots`]). [`live`] does the same per
+//! operating segment ([`report`]; the charts are the application's,
+//! `gearnoise::plots::compare`). [`live`] does the same per
 //! order-tracking window inside the node; [`synthetic`] makes streams with
 //! known answers for tests, benchmarks and the `bags/` fixture.
 
@@ -11,7 +12,6 @@ pub mod blocks;
 pub mod field;
 pub mod live;
 pub mod order;
-pub mod plots;
 pub mod quality;
 pub mod read;
 pub mod report;

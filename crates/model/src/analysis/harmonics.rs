@@ -143,7 +143,7 @@ pub fn analyze_system(
     };
     let steps = params.int("analysis.steps_per_cycle") as usize;
     if 2 * harmonics >= steps {
-        return Err(crate::Error::invalid(
+        return Err(crate::error::Error::invalid(
             "analysis.harmonics",
             harmonics,
             format!(

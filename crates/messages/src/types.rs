@@ -5,7 +5,7 @@
 //! `u8`, `uint32` = `u32`, `float64` = `f64`, `T[]` = `Vec<T>`, ...).
 //! `tests/messages.rs` checks both against the parsed `.msg` files.
 
-use ros2_client::{Message, MessageTypeName};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// The ROS name of a message type, `package/msg/Type`.
@@ -24,8 +24,9 @@ impl RosTypeName {
     }
 
     /// The ros2-client name (on DDS: `package::msg::dds_::name_`).
-    pub fn message_type_name(&self) -> MessageTypeName {
-        MessageTypeName::new(self.package, self.name)
+    #[cfg(feature = "dds")]
+    pub fn message_type_name(&self) -> ros2_client::MessageTypeName {
+        ros2_client::MessageTypeName::new(self.package, self.name)
     }
 
     /// `package/msg/Type`, the MCAP schema name of a `ros2msg` schema.
@@ -125,8 +126,9 @@ pub const STANDARD_TYPES: [RosTypeName; 19] = [
     super::parameter_event::PARAMETER_VALUE,
 ];
 
-/// A message type with its ROS name.
-pub trait RosMessage: Message {
+/// A message type with its ROS name, (de)serialisable as CDR. With the `dds`
+/// feature every one also implements `ros2_client::Message`.
+pub trait RosMessage: Serialize + DeserializeOwned {
     /// The ROS type of this Rust type.
     const TYPE: RosTypeName;
 }
@@ -134,7 +136,8 @@ pub trait RosMessage: Message {
 macro_rules! ros_message {
     ($($ty:ty => $name:expr),* $(,)?) => {
         $(
-            impl Message for $ty {}
+            #[cfg(feature = "dds")]
+            impl ros2_client::Message for $ty {}
             impl RosMessage for $ty {
                 const TYPE: RosTypeName = $name;
             }
@@ -214,12 +217,14 @@ impl Time {
     }
 }
 
+#[cfg(feature = "dds")]
 impl From<ros2_client::builtin_interfaces::Time> for Time {
     fn from(t: ros2_client::builtin_interfaces::Time) -> Self {
         Time::from_nanos(t.to_nanos())
     }
 }
 
+#[cfg(feature = "dds")]
 impl From<Time> for ros2_client::builtin_interfaces::Time {
     fn from(t: Time) -> Self {
         ros2_client::builtin_interfaces::Time::from_nanos(t.as_nanos())

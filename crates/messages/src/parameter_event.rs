@@ -3,7 +3,6 @@
 //! on `/parameter_events`, and how a bag keeps them, so that a replay applies
 //! them when the live run did.
 
-use ros2_client::Message;
 use serde::{Deserialize, Serialize};
 
 use super::types::{RosMessage, RosTypeName, Time};
@@ -112,6 +111,7 @@ impl ParameterValue {
 }
 
 /// The ros2-client form (what the node's parameter services receive).
+#[cfg(feature = "dds")]
 impl From<&ros2_client::ParameterValue> for ParameterValue {
     fn from(v: &ros2_client::ParameterValue) -> Self {
         use ros2_client::ParameterValue as R;
@@ -134,9 +134,12 @@ impl From<&ros2_client::ParameterValue> for ParameterValue {
     }
 }
 
-impl Message for ParameterEvent {}
-impl Message for Parameter {}
-impl Message for ParameterValue {}
+#[cfg(feature = "dds")]
+impl ros2_client::Message for ParameterEvent {}
+#[cfg(feature = "dds")]
+impl ros2_client::Message for Parameter {}
+#[cfg(feature = "dds")]
+impl ros2_client::Message for ParameterValue {}
 impl RosMessage for ParameterEvent {
     const TYPE: RosTypeName = PARAMETER_EVENT;
 }

@@ -33,6 +33,8 @@
 //! files are merged in log-time order. Every error names the file and the byte offset. Files
 //! listed twice are read once; files overlapping in log time are an error.
 
+#![forbid(unsafe_code)]
+
 mod format;
 mod listing;
 pub mod metadata;
@@ -42,6 +44,9 @@ mod recover;
 mod scan;
 mod sink;
 mod writer;
+
+// The layer below, under the names the modules here use (`crate::error`, …).
+use gearnoise_core::{error, files, snippet};
 
 pub use metadata::{BagMetadata, FileInfo, TopicMetadata, TopicWithCount};
 pub use reader::{BagMessage, BagReader, Damage, Messages, ReadOptions, TopicInfo};

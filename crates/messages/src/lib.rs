@@ -5,10 +5,13 @@
 //! definitions, for reading any recorded stream.
 //!
 //! Nothing here opens DDS and nothing knows the model: publishing is left to
-//! the node ([`crate::ros::node`]), which passes these types to `ros2_client`
-//! (every message implements [`ros2_client::Message`]); turning them into model
-//! inputs is [`crate::pipeline::convert`]'s. Recording, compare, the session
-//! and the node all stand on this layer.
+//! the node (`gearnoise::ros::node`), which passes these types to `ros2_client`
+//! (with the `dds` feature every message implements `ros2_client::Message`;
+//! without it this crate does not link the DDS stack); turning them into model
+//! inputs is `gearnoise_session::pipeline::convert`'s. Recording, compare, the
+//! session and the node all stand on this layer.
+
+#![forbid(unsafe_code)]
 
 pub mod cdr;
 mod cdr_cursor;
@@ -19,6 +22,9 @@ pub mod msg_schema;
 pub mod parameter_event;
 pub mod types;
 pub mod value;
+
+// The layer below, under the name the modules here use (`crate::config`).
+use gearnoise_core::config;
 
 pub use cdr::{from_cdr_payload, to_cdr_payload, CDR_BE_HEADER, CDR_LE_HEADER};
 pub use cdr_decode::{decode_body, decode_payload};
