@@ -11,6 +11,7 @@
 #![forbid(unsafe_code)]
 
 pub use gearnoise_core::{config, error, files, snippet, Error, Result};
+pub use gearnoise_fixtures as synthetic;
 pub use gearnoise_messages as messages;
 pub use gearnoise_model::{acoustics, analysis, dynamics, excitation, gear};
 pub use gearnoise_recording as recording;

@@ -8,13 +8,14 @@ use std::process::Command;
 
 /// The workspace's crates from the ground up (docs/architecture.md): a crate
 /// may depend only on crates of a lower layer. `core` is floor 1.
-const LAYERS: [(&str, u32); 6] = [
+const LAYERS: [(&str, u32); 7] = [
     ("gearnoise-core", 1),
     ("gearnoise-model", 2),
     ("gearnoise-recording", 2),
     ("gearnoise-messages", 2),
     ("gearnoise-session", 3),
-    ("gearnoise", 4),
+    ("gearnoise-fixtures", 4),
+    ("gearnoise", 5),
 ];
 
 fn root() -> PathBuf {
@@ -162,7 +163,7 @@ fn resolved(package: &str) -> Vec<String> {
 #[test]
 fn the_lower_layers_build_without_dds_charts_or_cli() {
     let heavy = ["ros2-client", "rustdds", "plotters", "clap", "signal-hook"];
-    let cases: [(&str, &[&str]); 5] = [
+    let cases: [(&str, &[&str]); 6] = [
         ("gearnoise-core", &["mcap", "nalgebra"]),
         (
             "gearnoise-model",
@@ -173,7 +174,8 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
             "gearnoise-messages",
             &["mcap", "nalgebra", "gearnoise-model"],
         ),
-        ("gearnoise-session", &[]),
+        ("gearnoise-session", &["gearnoise-fixtures"]),
+        ("gearnoise-fixtures", &[]),
     ];
     for (package, also_absent) in cases {
         let tree = resolved(package);

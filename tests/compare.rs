@@ -18,8 +18,8 @@ mod known;
 #[path = "compare/known_answers.rs"]
 mod known_answers;
 
-use gearnoise::compare::synthetic::{self, BagStyle, MeasuredTopic, Plateau};
 use gearnoise::config::ParamSet;
+use gearnoise::synthetic::{self, BagStyle, MeasuredTopic, Plateau};
 use serde_json::Value as Json;
 
 use common::cli::run;

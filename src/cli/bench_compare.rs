@@ -2,7 +2,7 @@
 //! decoding, delay, order analysis, report) on a synthetic S-second run.
 
 use super::bench::{cpu_note, Clock};
-use crate::compare::synthetic;
+use crate::synthetic;
 
 /// Writes the synthetic bag to a temporary folder, times the comparison of it.
 pub fn bench_compare(seconds: f64, fs: f64) -> crate::Result<()> {

@@ -3,9 +3,9 @@
 
 use std::sync::OnceLock;
 
-use gearnoise::compare::synthetic::{self, BagStyle, MeasuredTopic, Plateau};
 use gearnoise::config::ParamSet;
 use gearnoise::pipeline::PipelineSettings;
+use gearnoise::synthetic::{self, BagStyle, MeasuredTopic, Plateau};
 
 use super::common::cli::rejected;
 use super::python_streams;

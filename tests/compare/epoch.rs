@@ -4,9 +4,9 @@
 //! length, each logged with its predicted block. `compare --replay` must
 //! find 20·log10(g) in every window and harmonic and the delay d.
 
-use gearnoise::compare::synthetic;
 use gearnoise::recording::{BagReader, BagWriter, TopicSpec, WriterOptions};
 use gearnoise::ros::{from_cdr_payload, VibrationBlock, CDR_LE_HEADER};
+use gearnoise::synthetic;
 use serde_json::Value as Json;
 
 use super::common::cli::succeeded;

@@ -8,12 +8,12 @@
 use std::f64::consts::TAU;
 use std::path::Path;
 
-use gearnoise::compare::synthetic::{float32_multi_array_payload, float32_multi_array_schema};
 use gearnoise::recording::{BagWriter, TopicSpec, WriterOptions};
 use gearnoise::ros::{
     ros2msg_schema, to_cdr_payload, Accel, AccelStamped, Header, Imu, ShaftState, Time, Vector3,
     VibrationBlock,
 };
+use gearnoise::synthetic::{float32_multi_array_payload, float32_multi_array_schema};
 
 use super::epoch::{float64_multi_array_payload, float64_multi_array_schema};
 

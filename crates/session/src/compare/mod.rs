@@ -4,8 +4,8 @@
 //! from the recorded speed ([`order`]), and report per mesh harmonic and per
 //! operating segment ([`report`]; the charts are the application's,
 //! `gearnoise::plots::compare`). [`live`] does the same per
-//! order-tracking window inside the node; [`synthetic`] makes streams with
-//! known answers for tests, benchmarks and the `bags/` fixture.
+//! order-tracking window inside the node. Streams with known answers for
+//! tests, benchmarks and the `bags/` fixture are the crate gearnoise-fixtures.
 
 pub mod align;
 pub mod blocks;
@@ -16,7 +16,6 @@ pub mod quality;
 pub mod read;
 pub mod report;
 pub mod signal;
-pub mod synthetic;
 pub mod tacho;
 
 use std::path::{Path, PathBuf};
