@@ -22,6 +22,7 @@ pub mod compare;
 pub mod parameter_events;
 pub mod record;
 pub mod recorded_params;
+mod rejection;
 pub mod replay;
 pub mod replayed;
 pub mod topics;
@@ -29,6 +30,7 @@ pub mod topics;
 use std::collections::{BTreeMap, VecDeque};
 
 use self::compare::{CompareConfig, Measured, MeasuredStats, SessionComparison};
+pub use self::rejection::{InputRejection, Rejected};
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
 use crate::messages::{
@@ -203,19 +205,6 @@ pub enum Output {
 pub struct Emitted {
     pub at_ns: u64,
     pub output: Output,
-}
-
-/// A rejected input: counted, reported, and without effect on the model.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Rejected {
-    /// Receive time of the message, ns.
-    pub receive_ns: u64,
-    /// `shaft_state`, `joint_states` or `surface_profile`.
-    pub topic_kind: &'static str,
-    /// The offending field (e.g. `speed_rpm`, `header.stamp`, `undulation.pinion.phases_rad`).
-    pub field: String,
-    /// Why, with the accepted range.
-    pub reason: String,
 }
 
 /// Counters and state for `/diagnostics`.
@@ -489,7 +478,7 @@ impl Session {
     /// Validate and apply one input.
     fn apply(&mut self, r: Received) {
         let kind = r.input.kind();
-        if let Err((field, reason)) = self.try_apply(&r) {
+        if let Err(InputRejection { field, reason }) = self.try_apply(&r) {
             *self
                 .health
                 .rejected
@@ -506,7 +495,7 @@ impl Session {
         }
     }
 
-    fn try_apply(&mut self, r: &Received) -> std::result::Result<(), (String, String)> {
+    fn try_apply(&mut self, r: &Received) -> std::result::Result<(), InputRejection> {
         if let Input::Measured(m) = &r.input {
             // Judged (and counted) by the comparison; without one, not an input.
             let epoch = self.epoch_ns.filter(|_| self.started);
@@ -521,8 +510,8 @@ impl Session {
         // it long after that, so only profiles stamped in the future are skewed.
         let late_ok = matches!(r.input, Input::Profile(_)) && skew < 0.0;
         if stamp < 0 || (skew.abs() > self.settings.max_stamp_skew_s && !late_ok) {
-            return Err((
-                "header.stamp".into(),
+            return Err(InputRejection::new(
+                "header.stamp",
                 format!(
                     "stamp {:.6} s is {skew:+.3} s from the receive time {:.6} s: accepted within \
                      ±{} s (node.max_stamp_skew_s)",
@@ -535,10 +524,8 @@ impl Session {
         let stamp = stamp as u64;
         let (speed_rpm, torque_nm, names) = match &r.input {
             Input::Profile(p) => {
-                let surface = surface_from_profile(&self.params, p).map_err(|e| {
-                    let field = e.parameter_name().unwrap_or("profile").to_string();
-                    (field, e.to_string())
-                })?;
+                let surface = surface_from_profile(&self.params, p)
+                    .map_err(|e| InputRejection::of(&e, "profile"))?;
                 self.pipeline.set_surface(surface);
                 return Ok(());
             }
@@ -552,8 +539,8 @@ impl Session {
                 };
                 let pick = |v: &[f64], field: &str| {
                     v.get(i).copied().ok_or_else(|| {
-                        (
-                            field.to_string(),
+                        InputRejection::new(
+                            field,
                             format!(
                                 "{field} has {} entries, joint `{}` is entry {i}: accepted one entry per name",
                                 v.len(),
@@ -591,7 +578,7 @@ impl Session {
                     "torque_nm" => names.1,
                     _ => "header.stamp",
                 };
-                Err((field.to_string(), e.to_string()))
+                Err(InputRejection::new(field, e.to_string()))
             }
         }
     }

@@ -3,7 +3,7 @@
 //! applies in receive order with the other inputs, and that a recording keeps
 //! on `/parameter_events`, so that a replay applies it when the live run did.
 
-use super::{Session, SessionSettings};
+use super::{InputRejection, Session, SessionSettings};
 use crate::config::ParamSet;
 use crate::messages::{Parameter, ParameterEvent, ParameterValue, Time};
 
@@ -54,7 +54,7 @@ impl Session {
     pub(super) fn apply_parameter_event(
         &mut self,
         event: &ParameterEvent,
-    ) -> std::result::Result<(), (String, String)> {
+    ) -> std::result::Result<(), InputRejection> {
         if self.node_name.as_deref() != Some(event.node.as_str()) {
             return Ok(());
         }
@@ -65,15 +65,16 @@ impl Session {
             .chain(&event.changed_parameters)
             .filter(|p| LIVE_PARAMETERS.contains(&p.name.as_str()));
         for p in live {
-            let flow = p.value.to_flow().map_err(|e| (p.name.clone(), e))?;
+            let flow = p
+                .value
+                .to_flow()
+                .map_err(|e| InputRejection::new(&p.name, e))?;
             trial
                 .apply_set(&format!("{}={flow}", p.name))
-                .map_err(|e| (p.name.clone(), e.to_string()))?;
+                .map_err(|e| InputRejection::new(&p.name, e.to_string()))?;
         }
-        let settings = SessionSettings::from_params(&trial).map_err(|e| {
-            let field = e.parameter_name().unwrap_or("parameters").to_string();
-            (field, e.to_string())
-        })?;
+        let settings = SessionSettings::from_params(&trial)
+            .map_err(|e| InputRejection::of(&e, "parameters"))?;
         self.set_input_limits(settings.pipeline.limits);
         self.params = trial;
         Ok(())
