@@ -191,3 +191,44 @@ fn ramps_step_past_events_far_into_a_run() {
     }
     assert_eq!(steps, 5 * events.len());
 }
+
+/// `advance_phased` hands each sample the mesh phase of the closed form
+/// Φ(t) = Φ0 + z_p/60 · (n0 t + ½ ṅ t²) (rpm, s) with exactly the outputs
+/// `advance` gives, on a ramp (RK4 path) and at held speed (propagator path).
+#[test]
+fn phased_advance_hands_each_sample_its_mesh_phase() {
+    let p = ParamSet::nasa_glenn();
+    let system = GearSystem::from_params(&p).unwrap();
+    let sim = Simulator::new(&system, 64);
+    let ramp = DriveRamp {
+        speed_start_rpm: 1000.0,
+        speed_end_rpm: 5000.0,
+        torque_start_nm: 22.6,
+        torque_end_nm: 45.2,
+    };
+    let held = DriveRamp::constant(4875.0, 45.2);
+    let (dt, n) = (1e-4, 1000);
+    for drive in [ramp, held] {
+        let (mut plain, mut phased) = (SimState::default(), SimState::default());
+        // Start off zero phase, so Φ0 counts.
+        sim.advance(&mut plain, &held, dt, 37, |_| {});
+        sim.advance(&mut phased, &held, dt, 37, |_| {});
+        let phase0 = phased.phase;
+        let mut expected_outputs = Vec::new();
+        sim.advance(&mut plain, &drive, dt, n, |y| expected_outputs.push(*y));
+        let (mut outputs, mut phases) = (Vec::new(), Vec::new());
+        sim.advance_phased(&mut phased, &drive, dt, n, |phase, y| {
+            phases.push(phase);
+            outputs.push(*y);
+        });
+        assert_eq!(outputs, expected_outputs);
+        assert_eq!(phases.len(), n);
+        let rate = (drive.speed_end_rpm - drive.speed_start_rpm) / (n as f64 * dt);
+        for (k, &phase) in phases.iter().enumerate() {
+            let t = k as f64 * dt;
+            let want = phase0 + 28.0 / 60.0 * (drive.speed_start_rpm * t + 0.5 * rate * t * t);
+            assert!((phase - want).abs() < 1e-9, "sample {k}: {phase} vs {want}");
+        }
+        assert_eq!(plain.phase, phased.phase);
+    }
+}

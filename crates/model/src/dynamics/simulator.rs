@@ -352,6 +352,26 @@ impl<'a> Simulator<'a> {
         }
     }
 
+    /// [`Self::advance`], handing `sink` each sample's mesh phase (cycles) with
+    /// its outputs: the phase of the [`PhaseLaw`] the block ran on, so callers
+    /// that track orders need not rebuild it.
+    pub fn advance_phased(
+        &self,
+        sim: &mut SimState,
+        drive: &DriveRamp,
+        dt: f64,
+        samples: usize,
+        mut sink: impl FnMut(f64, &Outputs),
+    ) {
+        let teeth = self.system.mesh.pair.spec.pinion.teeth;
+        let law = PhaseLaw::new(sim.phase, teeth, drive, samples as f64 * dt);
+        let mut k = 0usize;
+        self.advance(sim, drive, dt, samples, |y| {
+            sink(law.phase(k as f64 * dt), y);
+            k += 1;
+        });
+    }
+
     /// [`Self::advance`] by RK4 step by step: steps land on every event phase,
     /// on the uniform phase grid and on every output sample time. Coefficients
     /// are evaluated once per stage point (the end point of a step is the start

@@ -369,27 +369,23 @@ impl Pipeline {
             )
             .with_max_step(self.settings.max_step_seconds)
             .without_reports();
-            let start_phase = self.sim.phase;
-            let teeth = self.system.mesh.pair.spec.pinion.teeth;
-            let mut outs = Vec::with_capacity(b - a);
-            simulator.advance(&mut self.sim, &piece, dt, b - a, |y| outs.push(*y));
-            self.cache = simulator.into_cache();
-            // Phases of the samples, from the same law the simulator used.
-            let law = PhaseLaw::new(start_phase, teeth, &piece, (b - a) as f64 * dt);
-            for (k, y) in outs.iter().enumerate() {
-                let phase = law.phase(k as f64 * dt);
+            // Each sample with the mesh phase the simulator computed it at.
+            let (tracker, mut k) = (&mut self.tracker, a);
+            simulator.advance_phased(&mut self.sim, &piece, dt, b - a, |phase, y| {
                 let values: [f64; 8] = std::array::from_fn(|i| y[tracked()[i] as usize]);
                 for i in 0..4 {
                     data.accel[i].push(values[i]);
                     data.bearing_force[i].push(values[4 + i]);
                 }
                 data.dte_um.push(y[Channel::Dte as usize] * 1e6);
-                self.tracker.push(PhaseSample {
+                tracker.push(PhaseSample {
                     phase,
-                    time: t0 + (a + k) as f64 * dt,
+                    time: t0 + k as f64 * dt,
                     values,
                 });
-            }
+                k += 1;
+            });
+            self.cache = simulator.into_cache();
             self.torque_history.push(
                 t0 + a as f64 * dt,
                 t0 + b as f64 * dt,
