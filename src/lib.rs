@@ -16,6 +16,7 @@ pub use gearnoise_messages as messages;
 pub use gearnoise_model::{acoustics, analysis, dynamics, excitation, gear};
 pub use gearnoise_recording as recording;
 pub use gearnoise_session::{compare, demo, pipeline, session};
+pub use gearnoise_tables as tables;
 
 pub mod cli;
 pub mod plots;

@@ -8,12 +8,13 @@ use std::process::Command;
 
 /// The workspace's crates from the ground up (docs/architecture.md): a crate
 /// may depend only on crates of a lower layer. `core` is floor 1.
-const LAYERS: [(&str, u32); 7] = [
+const LAYERS: [(&str, u32); 8] = [
     ("gearnoise-core", 1),
     ("gearnoise-model", 2),
     ("gearnoise-recording", 2),
     ("gearnoise-messages", 2),
     ("gearnoise-session", 3),
+    ("gearnoise-tables", 3),
     ("gearnoise-fixtures", 4),
     ("gearnoise", 5),
 ];
@@ -100,6 +101,22 @@ fn names(source: &str, dep: &str) -> bool {
 }
 
 #[test]
+fn every_workspace_crate_has_a_layer() {
+    for e in std::fs::read_dir(root().join("crates")).unwrap() {
+        let dir = e.unwrap().path();
+        let short = dir.file_name().unwrap().to_str().unwrap().to_string();
+        if short == "mapped_file" {
+            continue; // layer 0: no gearnoise crate, only memmap2
+        }
+        let name = format!("gearnoise-{short}");
+        assert!(
+            layer(&name).is_some(),
+            "crates/{short} is not in LAYERS (and docs/architecture.md)"
+        );
+    }
+}
+
+#[test]
 fn every_crate_depends_only_on_lower_layers() {
     for (name, own) in LAYERS {
         let deps = dependencies(&crate_dir(name).join("Cargo.toml"));
@@ -163,7 +180,7 @@ fn resolved(package: &str) -> Vec<String> {
 #[test]
 fn the_lower_layers_build_without_dds_charts_or_cli() {
     let heavy = ["ros2-client", "rustdds", "plotters", "clap", "signal-hook"];
-    let cases: [(&str, &[&str]); 6] = [
+    let cases: [(&str, &[&str]); 7] = [
         ("gearnoise-core", &["mcap", "nalgebra"]),
         (
             "gearnoise-model",
@@ -176,6 +193,7 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
         ),
         ("gearnoise-session", &["gearnoise-fixtures"]),
         ("gearnoise-fixtures", &[]),
+        ("gearnoise-tables", &["mcap", "gearnoise-session"]),
     ];
     for (package, also_absent) in cases {
         let tree = resolved(package);

@@ -1,5 +1,7 @@
 //! `gearnoise analyze`: the harmonic table of one operating point.
 
+use std::path::PathBuf;
+
 use clap::{Args, ValueEnum};
 
 use super::ConfigArgs;
@@ -9,6 +11,7 @@ use crate::analysis::{
 };
 use crate::config::ParamSet;
 use crate::dynamics::Method;
+use crate::tables::{analysis_table, write_parquet, Provenance};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum MethodArg {
@@ -39,6 +42,9 @@ pub struct AnalyzeArgs {
     /// Also print level differences ΔL against a reference configuration.
     #[arg(long, value_enum)]
     relative_to: Option<Reference>,
+    /// Also write the harmonic table to FILE as Apache Parquet (docs/parquet.md).
+    #[arg(long, value_name = "FILE")]
+    parquet: Option<PathBuf>,
 }
 
 fn reference_params(params: &ParamSet, reference: Reference) -> crate::Result<ParamSet> {
@@ -71,6 +77,12 @@ pub fn run(args: &AnalyzeArgs) -> crate::Result<()> {
         Some(r) => Some(analyze(&reference_params(&params, r)?, method)?),
         None => None,
     };
+    if let Some(path) = &args.parquet {
+        let table = analysis_table(&report, &params, &Provenance::of_command("analyze"))?;
+        write_parquet("--parquet", path, &table)?;
+        // stdout stays the table or the JSON document.
+        eprintln!("wrote {}", path.display());
+    }
     if args.json {
         let mut value = serde_json::to_value(&report).expect("report serialises");
         if let (Some(r), Some(kind)) = (&reference, args.relative_to) {

@@ -15,6 +15,7 @@ use crate::dynamics::lti::natural_frequencies;
 use crate::dynamics::{GearSystem, Method};
 use crate::error::{Error, Result};
 use crate::plots::{campbell, heat_map, line_chart, waterfall, RpmSpectrum, Series};
+use crate::tables::{sweep_table, write_parquet, Provenance};
 
 /// The speed parameter that adds a waterfall and a Campbell diagram.
 const SPEED: &str = "operating.speed_rpm";
@@ -42,6 +43,10 @@ pub struct SweepArgs {
     /// Write the JSON document to FILE.
     #[arg(long = "out-json", value_name = "FILE")]
     out_json: Option<PathBuf>,
+    /// Write one row per grid point and harmonic to FILE as Apache Parquet
+    /// (docs/parquet.md).
+    #[arg(long, value_name = "FILE")]
+    parquet: Option<PathBuf>,
     /// Write SPL charts (SVG and PNG) into DIR.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
@@ -79,6 +84,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     if let Some(path) = &args.csv {
         write_file("--csv", path, &sweep_csv(&grid, &points))?;
+        written.push(path.clone());
+    }
+    if let Some(path) = &args.parquet {
+        let table = sweep_table(&base, &grid, &points, &Provenance::of_command("sweep"))?;
+        write_parquet("--parquet", path, &table)?;
         written.push(path.clone());
     }
     let ok = points.iter().filter(|p| p.outcome.is_ok()).count();

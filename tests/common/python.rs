@@ -12,12 +12,15 @@ use std::process::Command;
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-/// Pinned packages: the independent MCAP/rosbag2 readers and Cyclone DDS (the interop peer).
-pub const REQUIREMENTS: [&str; 4] = [
+/// Pinned packages: the independent MCAP/rosbag2 readers, Cyclone DDS (the interop peer)
+/// and the Parquet readers (pyarrow, DuckDB).
+pub const REQUIREMENTS: [&str; 6] = [
     "mcap==1.6.0",
     "mcap-ros2-support==0.6.0",
     "rosbags==0.11.9",
     "cyclonedds==11.0.1",
+    "pyarrow==27.0.0",
+    "duckdb==2.0.1",
 ];
 
 fn target_dir() -> PathBuf {

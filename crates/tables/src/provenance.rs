@@ -1,0 +1,70 @@
+//! Where a row comes from: the provenance columns of every table.
+
+use gearnoise_core::config::ParamSet;
+
+/// The provenance of one run: repeated on each of its rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Provenance {
+    /// The gearnoise command that made the rows (`analyze`, `sweep`, …).
+    pub command: String,
+    /// The bag the run read, as given (None for commands without a bag).
+    pub bag_path: Option<String>,
+    /// Log time of the bag's first message, ns since the Unix epoch.
+    pub bag_start_ns: Option<i64>,
+    /// The gearnoise version (`CARGO_PKG_VERSION`).
+    pub version: String,
+}
+
+impl Provenance {
+    /// A run of `command` without a bag.
+    pub fn of_command(command: &str) -> Self {
+        Provenance {
+            command: command.to_string(),
+            bag_path: None,
+            bag_start_ns: None,
+            version: env!("CARGO_PKG_VERSION").to_string(),
+        }
+    }
+}
+
+/// The parameter set as text: the flat JSON object of every parameter by
+/// dotted name, keys sorted (`params_text`).
+pub fn params_text(params: &ParamSet) -> String {
+    params.to_json().to_string()
+}
+
+/// FNV-1a (64 bit) of [`params_text`], 16 lowercase hex digits
+/// (`params_hash`): equal parameter sets give equal hashes on every machine.
+pub fn params_hash(params: &ParamSet) -> String {
+    format!("{:016x}", fnv1a64(params_text(params).as_bytes()))
+}
+
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ u64::from(b)).wrapping_mul(PRIME))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_matches_its_published_test_vectors() {
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn the_hash_follows_the_parameters() {
+        let a = ParamSet::nasa_glenn();
+        let mut b = a.clone();
+        assert_eq!(params_hash(&a), params_hash(&b));
+        b.apply_set("operating.speed_rpm=3000").unwrap();
+        assert_ne!(params_hash(&a), params_hash(&b));
+        assert_eq!(params_hash(&a).len(), 16);
+    }
+}

@@ -1,0 +1,27 @@
+//! Parquet files of record batches.
+
+use std::fs::File;
+use std::path::Path;
+
+use arrow_array::RecordBatch;
+use gearnoise_core::error::{Error, Result};
+use parquet::arrow::ArrowWriter;
+use parquet::basic::{Compression, ZstdLevel};
+use parquet::file::properties::WriterProperties;
+
+/// Writes `batch` to `path` (replacing it) as one zstd-compressed Parquet
+/// file; the Arrow schema, field units included, is kept in its metadata.
+/// `option` names the flag in errors (`--parquet`).
+pub fn write_parquet(option: &str, path: &Path, batch: &RecordBatch) -> Result<()> {
+    let shown = path.display().to_string();
+    let fail = |e: &dyn std::fmt::Display| Error::file(option, &shown, e);
+    let file = File::create(path).map_err(|e| fail(&e))?;
+    let props = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::default()))
+        .build();
+    let mut writer =
+        ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(|e| fail(&e))?;
+    writer.write(batch).map_err(|e| fail(&e))?;
+    writer.close().map_err(|e| fail(&e))?;
+    Ok(())
+}

@@ -1,0 +1,164 @@
+//! `analyze --parquet` and `sweep --parquet`, read back by pyarrow and DuckDB
+//! (tests/python/read_parquet.py) and held against the commands' own JSON.
+
+mod common;
+
+use std::path::Path;
+
+use common::cli::{rejected, stdout_of};
+use common::python::run_script;
+use serde_json::Value;
+
+/// What read_parquet.py made of one file.
+fn read(path: &Path) -> Value {
+    let all = run_script("read_parquet.py", &[path]);
+    all[path.to_str().unwrap()].clone()
+}
+
+/// The Arrow type and unit of column `name`.
+fn column<'a>(file: &'a Value, name: &str) -> (&'a str, &'a str) {
+    let c = file["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c[0] == name)
+        .unwrap_or_else(|| panic!("no column {name}: {}", file["columns"]));
+    (c[1].as_str().unwrap(), c[2].as_str().unwrap())
+}
+
+/// Every harmonic row of `file` for `point` equals the `harmonics` of an
+/// `analyze --json` document, value for value (Parquet keeps f64 exactly;
+/// JSON prints the shortest text that reads back to the same f64).
+fn assert_rows_match(file: &Value, point: u64, analysis: &Value) {
+    let rows: Vec<&Value> = file["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["point"] == point)
+        .collect();
+    let harmonics = analysis["harmonics"].as_array().unwrap();
+    assert_eq!(rows.len(), harmonics.len());
+    for (r, h) in rows.iter().zip(harmonics) {
+        assert_eq!(r["n"], h["n"]);
+        for (col, v) in [
+            ("frequency_hz", &h["frequency_hz"]),
+            ("dh_um", &h["dh_um"]),
+            ("ste_um", &h["ste_um"]),
+            ("dte_um", &h["dte_um"]),
+            ("a_px_mps2", &h["accel_mps2"]["px"]),
+            ("a_gy_mps2", &h["accel_mps2"]["gy"]),
+            ("f_px_n", &h["bearing_force_n"]["px"]),
+            ("f_gy_n", &h["bearing_force_n"]["gy"]),
+            ("l_px_db", &h["spl_db"]["x"]),
+            ("l_py_db", &h["spl_db"]["y"]),
+            ("l_min_db", &h["spl_db"]["min"]),
+            ("l_max_db", &h["spl_db"]["max"]),
+        ] {
+            assert_eq!(r[col].as_f64(), v.as_f64(), "{col} of n = {}", h["n"]);
+        }
+        assert!(r["error"].is_null());
+    }
+}
+
+#[test]
+fn analyze_writes_a_table_pyarrow_and_duckdb_read_as_the_json_says() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("analyze.parquet");
+    let json = stdout_of(&[
+        "analyze",
+        "--json",
+        "--set",
+        "operating.speed_rpm=4000",
+        "--parquet",
+        path.to_str().unwrap(),
+    ]);
+    let analysis: Value = serde_json::from_str(&json).expect("stdout stays pure JSON");
+    let file = read(&path);
+    assert_rows_match(&file, 0, &analysis);
+
+    // Types and units, as docs/parquet.md lists them.
+    assert_eq!(column(&file, "point"), ("uint32", "-"));
+    assert_eq!(column(&file, "n"), ("uint32", "-"));
+    assert_eq!(column(&file, "frequency_hz"), ("double", "Hz"));
+    assert_eq!(column(&file, "dte_um"), ("double", "µm"));
+    assert_eq!(column(&file, "a_px_mps2"), ("double", "m/s²"));
+    assert_eq!(column(&file, "l_px_db"), ("double", "dB re 20 µPa"));
+    assert_eq!(column(&file, "speed_rpm"), ("double", "rpm"));
+    assert_eq!(
+        column(&file, "bag_start_time"),
+        ("timestamp[ns, tz=UTC]", "ns")
+    );
+    assert_eq!(column(&file, "params_text"), ("string", ""));
+
+    // Provenance on every row: the parameter text is analyze's `inputs`, and
+    // its hash is FNV-1a 64 of that text, computed again in Python.
+    let rows = file["rows"].as_array().unwrap();
+    for (r, hash) in rows.iter().zip(file["hashes"].as_array().unwrap()) {
+        assert_eq!(r["command"], "analyze");
+        assert_eq!(r["speed_rpm"], 4000.0);
+        assert!(r["bag_path"].is_null() && r["bag_start_time"].is_null());
+        assert_eq!(r["gearnoise_version"], env!("CARGO_PKG_VERSION"));
+        let text: Value = serde_json::from_str(r["params_text"].as_str().unwrap()).unwrap();
+        assert_eq!(text, analysis["inputs"]);
+        assert_eq!(&r["params_hash"], hash);
+    }
+
+    // DuckDB's SQL sees the same rows.
+    let levels: Vec<f64> = rows
+        .iter()
+        .map(|r| r["l_px_db"].as_f64().unwrap())
+        .collect();
+    let mean = levels.iter().sum::<f64>() / levels.len() as f64;
+    assert_eq!(file["duckdb"]["count"], rows.len());
+    assert!((file["duckdb"]["mean_l_px_db"].as_f64().unwrap() - mean).abs() < 1e-9);
+}
+
+#[test]
+fn sweep_writes_a_row_per_point_and_harmonic_and_one_per_failed_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sweep.parquet");
+    // At 16 steps per cycle 9 harmonics are too many: point 1 fails.
+    stdout_of(&[
+        "sweep",
+        "--over",
+        "analysis.harmonics=5:9:4",
+        "--set",
+        "analysis.steps_per_cycle=16",
+        "--jobs",
+        "1",
+        "--parquet",
+        path.to_str().unwrap(),
+    ]);
+    let file = read(&path);
+    assert_eq!(column(&file, "analysis.harmonics"), ("int64", "-"));
+    assert_eq!(
+        file["duckdb"]["per_point"],
+        serde_json::json!([[0, 5], [1, 1]])
+    );
+    let analysis: Value = serde_json::from_str(&stdout_of(&[
+        "analyze",
+        "--json",
+        "--set",
+        "analysis.steps_per_cycle=16",
+    ]))
+    .unwrap();
+    assert_rows_match(&file, 0, &analysis);
+
+    let rows = file["rows"].as_array().unwrap();
+    let failed = rows.last().unwrap();
+    assert_eq!(failed["point"], 1);
+    assert_eq!(failed["analysis.harmonics"], 9);
+    assert!(failed["n"].is_null() && failed["l_px_db"].is_null());
+    let error = failed["error"].as_str().unwrap();
+    assert!(error.contains("analysis.harmonics"), "{error}");
+    // Each point's own parameters: the hashes differ between the points.
+    assert_eq!(rows[0]["command"], "sweep");
+    assert_ne!(rows[0]["params_hash"], failed["params_hash"]);
+    assert_eq!(rows[0]["params_hash"], file["hashes"][0]);
+}
+
+#[test]
+fn an_unwritable_parquet_path_is_one_line_naming_the_flag() {
+    let path = "/nonexistent-dir/x.parquet";
+    rejected(&["analyze", "--parquet", path], &["--parquet", path]);
+}
