@@ -14,7 +14,7 @@ const LAYERS: [(&str, u32); 8] = [
     ("gearnoise-recording", 2),
     ("gearnoise-messages", 2),
     ("gearnoise-session", 3),
-    ("gearnoise-tables", 3),
+    ("gearnoise-tables", 4),
     ("gearnoise-fixtures", 4),
     ("gearnoise", 5),
 ];
@@ -193,7 +193,7 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
         ),
         ("gearnoise-session", &["gearnoise-fixtures"]),
         ("gearnoise-fixtures", &[]),
-        ("gearnoise-tables", &["mcap", "gearnoise-session"]),
+        ("gearnoise-tables", &["gearnoise-fixtures"]),
     ];
     for (package, also_absent) in cases {
         let tree = resolved(package);

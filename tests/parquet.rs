@@ -162,3 +162,142 @@ fn an_unwritable_parquet_path_is_one_line_naming_the_flag() {
     let path = "/nonexistent-dir/x.parquet";
     rejected(&["analyze", "--parquet", path], &["--parquet", path]);
 }
+
+#[test]
+fn compare_writes_run_segment_and_window_rows_as_the_json_says() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("compare.parquet");
+    let json = stdout_of(&[
+        "compare",
+        "bags/compare_demo",
+        "--measured",
+        "/rig/accel_pinion:data",
+        "--sample-rate",
+        "25600",
+        "--unit",
+        "g",
+        "--json",
+        "--parquet",
+        path.to_str().unwrap(),
+    ]);
+    let report: Value = serde_json::from_str(&json).expect("stdout stays pure JSON");
+    let file = read(&path);
+    let rows = file["rows"].as_array().unwrap();
+    let of = |scope: &str| -> Vec<&Value> { rows.iter().filter(|r| r["scope"] == scope).collect() };
+    let h = report["harmonic_count"].as_u64().unwrap() as usize;
+    let (segments, tracks) = (
+        report["segments"].as_array().unwrap(),
+        report["tracks"].as_array().unwrap(),
+    );
+    assert_eq!(
+        file["duckdb"]["per_scope"],
+        serde_json::json!([
+            ["run", h],
+            ["segment", segments.len() * h],
+            ["window", tracks.len() * h]
+        ])
+    );
+    for (r, j) in of("run")
+        .iter()
+        .zip(report["harmonics"].as_array().unwrap())
+    {
+        assert_eq!(r["n"], j["order"]);
+        for key in [
+            "measured_db",
+            "predicted_db",
+            "track_correlation",
+            "measured_peak_rpm",
+        ] {
+            assert_eq!(r[key].as_f64(), j[key].as_f64(), "run {key}");
+        }
+    }
+    for (r, (k, l)) in of("segment")
+        .iter()
+        .zip(segments.iter().enumerate().flat_map(|(k, s)| {
+            s["harmonics"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(move |l| (k, l))
+        }))
+    {
+        assert_eq!(r["segment"], k);
+        assert_eq!(r["n"], l["order"]);
+        assert_eq!(r["measured_db"].as_f64(), l["measured_db"].as_f64());
+        assert_eq!(r["predicted_db"].as_f64(), l["predicted_db"].as_f64());
+        assert_eq!(
+            r["speed_lo_rpm"].as_f64(),
+            segments[k]["speed_rpm"][0].as_f64()
+        );
+    }
+    for (r, (w, i)) in of("window")
+        .iter()
+        .zip((0..tracks.len()).flat_map(|w| (0..h).map(move |i| (w, i))))
+    {
+        let t = &tracks[w];
+        assert_eq!(
+            (r["window"].as_u64(), r["n"].as_u64()),
+            (Some(w as u64), Some(i as u64 + 1))
+        );
+        assert_eq!(r["time_s"].as_f64(), t["time_s"].as_f64());
+        assert_eq!(r["speed_rpm"].as_f64(), t["speed_rpm"].as_f64());
+        assert_eq!(r["measured_db"].as_f64(), t["measured_db"][i].as_f64());
+        assert_eq!(r["predicted_db"].as_f64(), t["predicted_db"][i].as_f64());
+    }
+    assert_eq!(column(&file, "measured_db"), ("double", "dB re 1 µm/s²"));
+    assert_eq!(column(&file, "time_s"), ("double", "s"));
+    for r in rows {
+        assert_eq!(r["command"], "compare");
+        assert_eq!(r["bag_path"], "bags/compare_demo");
+        assert_eq!(r["measured"], report["measured"]);
+        assert_eq!(
+            r["delay_s"].as_f64(),
+            report["alignment"]["delay_s"].as_f64()
+        );
+        assert_eq!(r["bag_start_time"], start_ns("compare_demo"));
+    }
+}
+
+/// `starting_time.nanoseconds_since_epoch` of `bags/NAME/metadata.yaml`.
+fn start_ns(bag: &str) -> i64 {
+    let path = format!("{}/bags/{bag}/metadata.yaml", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("nanoseconds_since_epoch:"))
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap()
+}
+
+/// A bag of 2026 (the runup fixture): `bag_start_time` is its first log time
+/// to the ns, and a stream compared with itself (no alignment) differs by
+/// 0 dB everywhere.
+#[test]
+fn compare_rows_carry_the_bag_start_time_to_the_nanosecond() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("self.parquet");
+    stdout_of(&[
+        "compare",
+        "bags/runup_replayed",
+        "--measured",
+        "/gearnoise/vibration:accel_px",
+        "--revolutions",
+        "2",
+        "--max-delay",
+        "0",
+        "--parquet",
+        path.to_str().unwrap(),
+    ]);
+    let file = read(&path);
+    let start = start_ns("runup_replayed");
+    assert!(start > 1_700_000_000_000_000_000, "{start}");
+    for r in file["rows"].as_array().unwrap() {
+        assert_eq!(r["bag_start_time"], start);
+        assert_eq!(r["bag_path"], "bags/runup_replayed");
+        if let Some(d) = r["difference_db"].as_f64() {
+            assert!(d.abs() < 1e-12, "{r}");
+        }
+    }
+}

@@ -13,6 +13,7 @@ use crate::compare::{
 };
 use crate::plots::compare::write_plots;
 use crate::session::recorded_params::RecordSource;
+use crate::tables::{comparison_table, write_parquet, Provenance};
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -83,6 +84,10 @@ pub struct CompareArgs {
     /// Also write the segment table as CSV.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Also write every run, segment and window level per harmonic to FILE
+    /// as Apache Parquet (docs/parquet.md).
+    #[arg(long, value_name = "FILE")]
+    parquet: Option<PathBuf>,
     /// Write the charts (SVG and PNG) into this folder.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
@@ -255,6 +260,20 @@ pub fn run(args: &CompareArgs) -> crate::Result<()> {
     }
     if let Some(dir) = &args.plots {
         written.extend(write_plots(&report, dir)?);
+    }
+    if let Some(path) = &args.parquet {
+        // The parameters the prediction ran on: the replay's, else the configuration.
+        let params = match &options.replay {
+            Some(r) => r.params.clone(),
+            None => args.config.load_for(None)?.0,
+        };
+        let provenance = Provenance::of_bag("compare", &input)?;
+        write_parquet(
+            "--parquet",
+            path,
+            &comparison_table(&report, &params, &provenance)?,
+        )?;
+        written.push(path.clone());
     }
     if args.json {
         println!(

@@ -1,14 +1,15 @@
 """Reads gearnoise Parquet files with pyarrow and with DuckDB, independently of gearnoise.
 
 Prints one JSON object keyed by file path: the columns (name, Arrow type, `unit` field
-metadata), every row as pyarrow decodes it (timestamps as ISO text), what DuckDB's SQL
-says of the same file (row count, mean of l_px_db, rows per point), and the FNV-1a 64-bit
+metadata), every row as pyarrow decodes it (timestamps as integer ns), what DuckDB's SQL
+says of the same file (row count, mean of l_px_db, rows per point or scope), and the FNV-1a 64-bit
 hash of each row's params_text computed here.
 """
 import json
 import sys
 
 import duckdb
+import pyarrow as pa
 import pyarrow.parquet as pq
 
 
@@ -28,20 +29,26 @@ def main() -> None:
             [f.name, str(f.type), (f.metadata or {}).get(b"unit", b"").decode()]
             for f in table.schema
         ]
+        # Timestamps as integer ns since the epoch (exact; datetime keeps only µs).
+        for i, f in enumerate(table.schema):
+            if pa.types.is_timestamp(f.type):
+                table = table.set_column(i, f.name, table.column(i).cast(pa.int64()))
         rows = table.to_pylist()
-        for r in rows:
-            t = r.get("bag_start_time")
-            r["bag_start_time"] = None if t is None else t.isoformat()
-        count, mean_l_px = con.execute(
-            "SELECT count(*), avg(l_px_db) FROM read_parquet(?)", [path]
-        ).fetchone()
-        per_point = con.execute(
-            "SELECT point, count(*) FROM read_parquet(?) GROUP BY point ORDER BY point", [path]
+        count = con.execute("SELECT count(*) FROM read_parquet(?)", [path]).fetchone()[0]
+        mean_l_px = None
+        if "l_px_db" in table.schema.names:
+            mean_l_px = con.execute(
+                "SELECT avg(l_px_db) FROM read_parquet(?)", [path]
+            ).fetchone()[0]
+        # Rows per grid point (analyze, sweep) or per scope (compare).
+        key = "point" if "point" in table.schema.names else "scope"
+        groups = con.execute(
+            f"SELECT {key}, count(*) FROM read_parquet(?) GROUP BY {key} ORDER BY {key}", [path]
         ).fetchall()
         out[path] = {
             "columns": columns,
             "rows": rows,
-            "duckdb": {"count": count, "mean_l_px_db": mean_l_px, "per_point": per_point},
+            "duckdb": {"count": count, "mean_l_px_db": mean_l_px, "per_" + key: groups},
             "hashes": [format(fnv1a64(r["params_text"].encode()), "016x") for r in rows],
         }
     print(json.dumps(out))

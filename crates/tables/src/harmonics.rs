@@ -8,7 +8,7 @@ use gearnoise_core::error::{Error, Result};
 use gearnoise_model::analysis::{AnalysisReport, Grid, HarmonicRow, SweepPoint};
 
 use crate::columns::Table;
-use crate::provenance::{params_hash, params_text, Provenance};
+use crate::provenance::{push_provenance, Provenance};
 
 /// One operating point: its index, swept values and parameter set.
 struct Point<'a> {
@@ -71,7 +71,7 @@ pub fn sweep_table(
     finish(t)
 }
 
-fn finish(t: Table) -> Result<RecordBatch> {
+pub(crate) fn finish(t: Table) -> Result<RecordBatch> {
     t.finish()
         .map_err(|e| Error::Unsupported(format!("results table: {e}")))
 }
@@ -121,9 +121,5 @@ fn push(
     t.f64("l_min_db", "dB re 20 µPa", spl.map(|l| l.min));
     t.f64("l_max_db", "dB re 20 µPa", spl.map(|l| l.max));
     t.text("error", error);
-    t.text("bag_path", provenance.bag_path.as_deref());
-    t.time_ns("bag_start_time", provenance.bag_start_ns);
-    t.text("params_hash", Some(&params_hash(p)));
-    t.text("params_text", Some(&params_text(p)));
-    t.text("gearnoise_version", Some(&provenance.version));
+    push_provenance(t, provenance, p);
 }

@@ -10,10 +10,12 @@
 #![forbid(unsafe_code)]
 
 mod columns;
+pub mod comparison;
 pub mod harmonics;
 pub mod provenance;
 mod write;
 
+pub use comparison::comparison_table;
 pub use harmonics::{analysis_table, sweep_table};
 pub use provenance::{params_hash, Provenance};
 pub use write::write_parquet;

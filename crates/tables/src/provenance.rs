@@ -1,6 +1,12 @@
 //! Where a row comes from: the provenance columns of every table.
 
+use std::path::Path;
+
 use gearnoise_core::config::ParamSet;
+use gearnoise_core::error::Result;
+use gearnoise_recording::BagReader;
+
+use crate::columns::Table;
 
 /// The provenance of one run: repeated on each of its rows.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +31,28 @@ impl Provenance {
             version: env!("CARGO_PKG_VERSION").to_string(),
         }
     }
+}
+
+impl Provenance {
+    /// A run of `command` on the bag (directory or `.mcap` file) at `bag`:
+    /// its path as given and the log time of its first message.
+    pub fn of_bag(command: &str, bag: &Path) -> Result<Self> {
+        let start = BagReader::open(bag)?.time_range().map(|(first, _)| first);
+        Ok(Provenance {
+            bag_path: Some(bag.display().to_string()),
+            bag_start_ns: start.and_then(|ns| i64::try_from(ns).ok()),
+            ..Provenance::of_command(command)
+        })
+    }
+}
+
+/// The provenance columns of one row, the last of every table.
+pub(crate) fn push_provenance(t: &mut Table, provenance: &Provenance, params: &ParamSet) {
+    t.text("bag_path", provenance.bag_path.as_deref());
+    t.time_ns("bag_start_time", provenance.bag_start_ns);
+    t.text("params_hash", Some(&params_hash(params)));
+    t.text("params_text", Some(&params_text(params)));
+    t.text("gearnoise_version", Some(&provenance.version));
 }
 
 /// The parameter set as text: the flat JSON object of every parameter by
