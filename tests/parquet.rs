@@ -301,3 +301,60 @@ fn compare_rows_carry_the_bag_start_time_to_the_nanosecond() {
         }
     }
 }
+
+/// `replay --parquet`: a row per harmonic of every HarmonicSpl the replay
+/// recorded, as the independent MCAP reader (mcap-ros2-support) decodes them
+/// from the output bag.
+#[test]
+fn replay_writes_the_harmonic_reports_of_its_output_bag() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, path) = (dir.path().join("out"), dir.path().join("replay.parquet"));
+    stdout_of(&[
+        "replay",
+        "bags/runup",
+        "-o",
+        out.to_str().unwrap(),
+        "--parquet",
+        path.to_str().unwrap(),
+    ]);
+    let file = read(&path);
+    let mcap = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "mcap"))
+        .unwrap();
+    let bag = run_script("read_mcap.py", &[&mcap]);
+    let topic = "/gearnoise/harmonics";
+    let reports = bag["counts"][topic].as_u64().unwrap();
+    let rows = file["rows"].as_array().unwrap();
+    let per_report = bag["first"][topic]["harmonics"].as_array().unwrap().len();
+    assert!(reports >= 2, "{reports} reports");
+    assert_eq!(rows.len() as u64, reports * per_report as u64);
+    for (which, report) in [("first", 0), ("last", reports - 1)] {
+        let msg = &bag[which][topic];
+        let stamp = &msg["header"]["stamp"];
+        let ns =
+            stamp["sec"].as_i64().unwrap() * 1_000_000_000 + stamp["nanosec"].as_i64().unwrap();
+        let mine: Vec<&Value> = rows.iter().filter(|r| r["report"] == report).collect();
+        for (r, h) in mine.iter().zip(msg["harmonics"].as_array().unwrap()) {
+            assert_eq!(r["time"], ns);
+            assert_eq!(r["speed_rpm"].as_f64(), msg["speed_rpm"].as_f64());
+            assert_eq!(r["n"], h["order"]);
+            for (col, key) in [
+                ("frequency_hz", "frequency_hz"),
+                ("l_px_db", "spl_px_db"),
+                ("l_max_db", "spl_max_db"),
+                ("a_px_mps2", "accel_px"),
+                ("f_gy_n", "bearing_force_gy"),
+            ] {
+                assert_eq!(r[col].as_f64(), h[key].as_f64(), "{which} report {col}");
+            }
+        }
+    }
+    assert_eq!(column(&file, "time"), ("timestamp[ns, tz=UTC]", "ns"));
+    for r in rows {
+        assert_eq!(r["command"], "replay");
+        assert_eq!(r["bag_path"], "bags/runup");
+        assert_eq!(r["bag_start_time"], start_ns("runup"));
+    }
+}

@@ -9,6 +9,8 @@ use super::progress::Progress;
 use super::RecordedConfigArgs;
 use crate::recording::{recover, reindex, Damage};
 use crate::session::replay::{open_for_replay, replay_timed};
+use crate::session::Output;
+use crate::tables::{replay_table, write_parquet, Provenance};
 
 #[derive(Debug, Args)]
 pub struct ReplayArgs {
@@ -19,6 +21,10 @@ pub struct ReplayArgs {
     out: PathBuf,
     #[command(flatten)]
     config: RecordedConfigArgs,
+    /// Also write the harmonic reports to FILE as Apache Parquet, one row per
+    /// report and harmonic (docs/parquet.md).
+    #[arg(long, value_name = "FILE")]
+    parquet: Option<PathBuf>,
 }
 
 pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
@@ -26,13 +32,18 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
     let reader = open_for_replay(&args.input)?;
     let (params, recorded) = args.config.load_for_open(&reader, &args.input)?;
     let mut progress = None::<Progress>;
+    let mut reports = Vec::new();
     let report = replay_timed(
         &reader,
         &args.input,
         Some(&args.out),
         &params,
         None,
-        |_| {},
+        |e| {
+            if let (Some(_), Output::Harmonics(h)) = (&args.parquet, &e.output) {
+                reports.push(h.clone());
+            }
+        },
         |done, total| {
             progress
                 .get_or_insert_with(|| Progress::new(total as usize, "messages"))
@@ -75,6 +86,15 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
             bag.dir.display(),
             bag.metadata.message_count
         );
+    }
+    if let Some(path) = &args.parquet {
+        let provenance = Provenance::of_open_bag("replay", &args.input, &reader);
+        write_parquet(
+            "--parquet",
+            path,
+            &replay_table(&reports, &params, &provenance)?,
+        )?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -2,7 +2,7 @@
 
 Prints one JSON object keyed by file path: the columns (name, Arrow type, `unit` field
 metadata), every row as pyarrow decodes it (timestamps as integer ns), what DuckDB's SQL
-says of the same file (row count, mean of l_px_db, rows per point or scope), and the FNV-1a 64-bit
+says of the same file (row count, mean of l_px_db, rows per point, scope or report), and the FNV-1a 64-bit
 hash of each row's params_text computed here.
 """
 import json
@@ -40,8 +40,8 @@ def main() -> None:
             mean_l_px = con.execute(
                 "SELECT avg(l_px_db) FROM read_parquet(?)", [path]
             ).fetchone()[0]
-        # Rows per grid point (analyze, sweep) or per scope (compare).
-        key = "point" if "point" in table.schema.names else "scope"
+        # Rows per grid point (analyze, sweep), scope (compare) or report (replay).
+        key = next(k for k in ("point", "scope", "report") if k in table.schema.names)
         groups = con.execute(
             f"SELECT {key}, count(*) FROM read_parquet(?) GROUP BY {key} ORDER BY {key}", [path]
         ).fetchall()

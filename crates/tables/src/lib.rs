@@ -13,9 +13,11 @@ mod columns;
 pub mod comparison;
 pub mod harmonics;
 pub mod provenance;
+pub mod replayed;
 mod write;
 
 pub use comparison::comparison_table;
 pub use harmonics::{analysis_table, sweep_table};
 pub use provenance::{params_hash, Provenance};
+pub use replayed::replay_table;
 pub use write::write_parquet;

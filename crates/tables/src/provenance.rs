@@ -37,12 +37,21 @@ impl Provenance {
     /// A run of `command` on the bag (directory or `.mcap` file) at `bag`:
     /// its path as given and the log time of its first message.
     pub fn of_bag(command: &str, bag: &Path) -> Result<Self> {
-        let start = BagReader::open(bag)?.time_range().map(|(first, _)| first);
-        Ok(Provenance {
+        Ok(Provenance::of_open_bag(
+            command,
+            bag,
+            &BagReader::open(bag)?,
+        ))
+    }
+
+    /// [`Self::of_bag`] of a bag already open (`reader`).
+    pub fn of_open_bag(command: &str, bag: &Path, reader: &BagReader) -> Self {
+        let start = reader.time_range().map(|(first, _)| first);
+        Provenance {
             bag_path: Some(bag.display().to_string()),
             bag_start_ns: start.and_then(|ns| i64::try_from(ns).ok()),
             ..Provenance::of_command(command)
-        })
+        }
     }
 }
 
