@@ -1,6 +1,6 @@
 # A measured accelerometer stream against the virtual sensor's prediction at
 # the mesh harmonics, from order tracking over the same window of whole pinion
-# revolutions (MODEL.md §8). Levels are rms levels re 1 µm/s² (ISO 1683) of
+# revolutions (docs/model.md §8). Levels are rms levels re 1 µm/s² (ISO 1683) of
 # each harmonic's single-sided peak amplitude A: 20 log10(A / √2 / 1 µm/s²).
 
 # Stamp: time at the end of the order-tracking window; frame_id: the gearbox frame.

@@ -1,4 +1,4 @@
-# Levels of one harmonic (order) of the mesh frequency (MODEL.md §8, §9):
+# Levels of one harmonic (order) of the mesh frequency (docs/model.md §8, §9):
 # single-sided peak amplitudes of the periodic response, mean removed, and
 # the sound pressure levels at the casing.
 # Directions: x = along the line of action, y = perpendicular to it;

@@ -1,4 +1,4 @@
-# Sound pressure levels and amplitudes at the mesh harmonics (MODEL.md §8, §9),
+# Sound pressure levels and amplitudes at the mesh harmonics (docs/model.md §8, §9),
 # from order tracking over a window of whole revolutions.
 
 # Stamp: time at the end of the order-tracking window; frame_id: the gearbox frame.

@@ -1,5 +1,5 @@
 # Operating point of the pinion shaft (the driving shaft) of the gear pair.
-# The gear is braked with T_g = T_p r_bg / r_bp (MODEL.md §6).
+# The gear is braked with T_g = T_p r_bg / r_bp (docs/model.md §6).
 
 # Stamp: time at which the operating point applies; frame_id: the pinion shaft's frame.
 std_msgs/Header header

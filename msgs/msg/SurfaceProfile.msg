@@ -1,4 +1,4 @@
-# Tooth surface undulation of one gear of the pair (MODEL.md §4): a profile
+# Tooth surface undulation of one gear of the pair (docs/model.md §4): a profile
 # deviation h(ζ) = H sin(κ ζ + φ) per tooth, positive = material added. The
 # fields mirror the parameters undulation.<gear>.* of docs/parameters.md; the
 # parameter trace_file is replaced by the trace_* arrays below.

@@ -1,5 +1,5 @@
 # A block of consecutive, equally spaced samples of the virtual sensor's
-# outputs (MODEL.md §6): mesh-point accelerations, bearing forces and the
+# outputs (docs/model.md §6): mesh-point accelerations, bearing forces and the
 # dynamic transmission error. All arrays have the same length (the number of
 # samples); sample k is at header.stamp + k / sample_rate_hz.
 # Directions: x = along the line of action, y = perpendicular to it;
