@@ -2,8 +2,6 @@
 //! inputs in, vibration blocks and order-tracked harmonic levels out. Model time
 //! is passed in through the input stamps; nothing here reads a clock.
 
-use std::collections::BTreeMap;
-
 use super::inputs::{DriveInputs, DriveSample, InputLimits, Interpolation, Rejection};
 use super::order_tracking::{OrderTracker, PhaseSample};
 use super::torque_history::TorqueHistory;
@@ -150,8 +148,6 @@ pub struct Pipeline {
     pending: Vec<ToothSurface>,
     /// The simulator's propagator, kept across blocks of the same system.
     cache: PropagatorCache,
-    /// Rejected inputs per field.
-    pub rejected: BTreeMap<&'static str, u64>,
 }
 
 impl Pipeline {
@@ -177,7 +173,6 @@ impl Pipeline {
             blocks: 0,
             pending: Vec::new(),
             cache: PropagatorCache::default(),
-            rejected: BTreeMap::new(),
         })
     }
 
@@ -218,8 +213,8 @@ impl Pipeline {
         self.inputs.latest()
     }
 
-    /// Offer a drive sample; rejected samples are counted per field and the
-    /// last good input stays in force.
+    /// Offer a drive sample; a rejected one (Err: the field and why) leaves
+    /// the last good input in force. The session counts rejections.
     pub fn push_drive(&mut self, sample: DriveSample) -> std::result::Result<(), Rejection> {
         let r = self.inputs.push(sample);
         match &r {
@@ -228,8 +223,7 @@ impl Pipeline {
                 self.origin = sample.time;
                 self.started = true;
             }
-            Err(e) => *self.rejected.entry(e.field()).or_insert(0) += 1,
-            Ok(()) => {}
+            _ => {}
         }
         r
     }
