@@ -163,6 +163,48 @@ fn an_unwritable_parquet_path_is_one_line_naming_the_flag() {
     rejected(&["analyze", "--parquet", path], &["--parquet", path]);
 }
 
+/// The long commands check the destination before they run: one line, no
+/// progress, no table, and replay leaves no output bag behind.
+#[test]
+fn a_parquet_path_in_a_missing_folder_stops_sweep_and_replay_before_they_run() {
+    let path = "/nonexistent-dir/x.parquet";
+    let sweep = [
+        "sweep",
+        "--over",
+        "operating.speed_rpm=1000:5000:10",
+        "--parquet",
+        path,
+    ];
+    rejected(&sweep, &["--parquet", path, "folder does not exist"]);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let replay = [
+        "replay",
+        "bags/runup",
+        "-o",
+        out.to_str().unwrap(),
+        "--parquet",
+        path,
+    ];
+    rejected(&replay, &["--parquet", path]);
+    assert!(
+        !out.exists(),
+        "replay made {} before failing",
+        out.display()
+    );
+    let folder = dir.path().to_str().unwrap();
+    rejected(
+        &[
+            "sweep",
+            "--over",
+            "operating.speed_rpm=1000:2000:1000",
+            "--parquet",
+            folder,
+        ],
+        &["is a folder"],
+    );
+}
+
 #[test]
 fn compare_writes_run_segment_and_window_rows_as_the_json_says() {
     let dir = tempfile::tempdir().unwrap();

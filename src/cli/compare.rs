@@ -13,7 +13,7 @@ use crate::compare::{
 };
 use crate::plots::compare::write_plots;
 use crate::session::recorded_params::RecordSource;
-use crate::tables::{comparison_table, write_parquet, Provenance};
+use crate::tables::{check_destination, comparison_table, write_parquet, Provenance};
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -231,6 +231,9 @@ pub(super) fn report_of(args: &CompareArgs) -> crate::Result<compare::CompareRep
 pub fn run(args: &CompareArgs) -> crate::Result<()> {
     let (input, replay) = resolve(args)?;
     let (options, recorded) = options(args, &input, replay.as_deref())?;
+    if let Some(path) = &args.parquet {
+        check_destination("--parquet", path)?;
+    }
     // The warnings come first, also when the comparison then fails.
     let mut warnings = Vec::new();
     let result = compare::compare_warned(&input, &options, &mut warnings);

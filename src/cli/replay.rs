@@ -10,7 +10,7 @@ use super::RecordedConfigArgs;
 use crate::recording::{recover, reindex, Damage};
 use crate::session::replay::{open_for_replay, replay_timed};
 use crate::session::Output;
-use crate::tables::{replay_table, write_parquet, Provenance};
+use crate::tables::{check_destination, replay_table, write_parquet, Provenance};
 
 #[derive(Debug, Args)]
 pub struct ReplayArgs {
@@ -31,6 +31,9 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
     let start = Instant::now();
     let reader = open_for_replay(&args.input)?;
     let (params, recorded) = args.config.load_for_open(&reader, &args.input)?;
+    if let Some(path) = &args.parquet {
+        check_destination("--parquet", path)?;
+    }
     let mut progress = None::<Progress>;
     let mut reports = Vec::new();
     let report = replay_timed(

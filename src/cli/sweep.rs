@@ -15,7 +15,7 @@ use crate::dynamics::lti::natural_frequencies;
 use crate::dynamics::{GearSystem, Method};
 use crate::error::{Error, Result};
 use crate::plots::{campbell, heat_map, line_chart, waterfall, RpmSpectrum, Series};
-use crate::tables::{sweep_table, write_parquet, Provenance};
+use crate::tables::{check_destination, sweep_table, write_parquet, Provenance};
 
 /// The speed parameter that adds a waterfall and a Campbell diagram.
 const SPEED: &str = "operating.speed_rpm";
@@ -70,6 +70,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, NonZeroUsize::get),
     };
+    if let Some(path) = &args.parquet {
+        check_destination("--parquet", path)?;
+    }
     let mut progress = Progress::new(grid.len(), "points");
     let points = run_sweep(&base, &grid, method, jobs, |done| progress.update(done));
     progress.finish();

@@ -20,4 +20,4 @@ pub use comparison::comparison_table;
 pub use harmonics::{analysis_table, sweep_table};
 pub use provenance::{params_hash, Provenance};
 pub use replayed::replay_table;
-pub use write::write_parquet;
+pub use write::{check_destination, write_parquet};

@@ -9,6 +9,23 @@ use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, ZstdLevel};
 use parquet::file::properties::WriterProperties;
 
+/// Fails early, before a long run, when `path` cannot be a new file: its
+/// folder is missing or it names a folder. (`option` names the flag.)
+pub fn check_destination(option: &str, path: &Path) -> Result<()> {
+    let fail = |reason: &str| Err(Error::file(option, path.display().to_string(), reason));
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !folder.is_dir() {
+        return fail("its folder does not exist");
+    }
+    if path.is_dir() {
+        return fail("is a folder: accepted a file path");
+    }
+    Ok(())
+}
+
 /// Writes `batch` to `path` (replacing it) as one zstd-compressed Parquet
 /// file; the Arrow schema, field units included, is kept in its metadata.
 /// `option` names the flag in errors (`--parquet`).
