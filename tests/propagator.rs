@@ -133,7 +133,7 @@ fn transient_difference(
         let mut out = Vec::new();
         for b in blocks {
             if reference {
-                sim.advance_rk4(&mut s, b, dt, samples, |y| out.push(*y));
+                sim.advance_rk4(&mut s, b, dt, samples, |_, y| out.push(*y));
             } else {
                 sim.advance(&mut s, b, dt, samples, |y| out.push(*y));
             }
@@ -310,7 +310,7 @@ fn held_blocks_below_the_table_speed_take_rk4() {
     let (mut a, mut b) = (SimState::default(), SimState::default());
     let (mut ya, mut yb) = (Vec::new(), Vec::new());
     sim.advance(&mut a, &drive, 1.0 / 51_200.0, 256, |y| ya.push(*y));
-    sim.advance_rk4(&mut b, &drive, 1.0 / 51_200.0, 256, |y| yb.push(*y));
+    sim.advance_rk4(&mut b, &drive, 1.0 / 51_200.0, 256, |_, y| yb.push(*y));
     assert_eq!(a, b);
     assert_eq!(ya, yb);
 }

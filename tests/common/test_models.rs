@@ -333,13 +333,13 @@ pub fn simulate(
         if record {
             start = state.state;
         }
-        let sink = |y: &[f64; CHANNELS]| {
+        let mut sink = |y: &[f64; CHANNELS]| {
             if record {
                 samples.push(*y)
             }
         };
         if rk4 {
-            sim.advance_rk4(&mut state, &drive, dt, count, sink);
+            sim.advance_rk4(&mut state, &drive, dt, count, |_, y| sink(y));
         } else {
             sim.advance(&mut state, &drive, dt, count, sink);
         }

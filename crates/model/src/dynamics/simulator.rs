@@ -326,7 +326,22 @@ impl<'a> Simulator<'a> {
         drive: &DriveRamp,
         dt: f64,
         samples: usize,
-        sink: impl FnMut(&Outputs),
+        mut sink: impl FnMut(&Outputs),
+    ) {
+        self.advance_phased(sim, drive, dt, samples, |_, y| sink(y));
+    }
+
+    /// [`Self::advance`], handing `sink` each sample's mesh phase (cycles) with
+    /// its outputs: the phase of the [`PhaseLaw`] the block ran on, as both
+    /// paths compute it for the sample, so callers that track orders need not
+    /// rebuild it.
+    pub fn advance_phased(
+        &self,
+        sim: &mut SimState,
+        drive: &DriveRamp,
+        dt: f64,
+        samples: usize,
+        sink: impl FnMut(f64, &Outputs),
     ) {
         let constant = drive.speed_start_rpm == drive.speed_end_rpm
             && drive.torque_start_nm == drive.torque_end_nm
@@ -352,10 +367,22 @@ impl<'a> Simulator<'a> {
         }
     }
 
-    /// [`Self::advance`], handing `sink` each sample's mesh phase (cycles) with
-    /// its outputs: the phase of the [`PhaseLaw`] the block ran on, so callers
-    /// that track orders need not rebuild it.
-    pub fn advance_phased(
+    /// The phase law of a block of `span` seconds from the state `sim`.
+    pub(super) fn block_law(&self, sim: &SimState, drive: &DriveRamp, span: f64) -> PhaseLaw {
+        PhaseLaw::new(
+            sim.phase,
+            self.system.mesh.pair.spec.pinion.teeth,
+            drive,
+            span,
+        )
+    }
+
+    /// [`Self::advance`] by RK4 step by step: steps land on every event phase,
+    /// on the uniform phase grid and on every output sample time. Coefficients
+    /// are evaluated once per stage point (the end point of a step is the start
+    /// of the next unless an event lies between), and ε and net Δh only where
+    /// outputs are produced. `sink` gets each sample's mesh phase with its outputs.
+    pub fn advance_rk4(
         &self,
         sim: &mut SimState,
         drive: &DriveRamp,
@@ -363,35 +390,8 @@ impl<'a> Simulator<'a> {
         samples: usize,
         mut sink: impl FnMut(f64, &Outputs),
     ) {
-        let teeth = self.system.mesh.pair.spec.pinion.teeth;
-        let law = PhaseLaw::new(sim.phase, teeth, drive, samples as f64 * dt);
-        let mut k = 0usize;
-        self.advance(sim, drive, dt, samples, |y| {
-            sink(law.phase(k as f64 * dt), y);
-            k += 1;
-        });
-    }
-
-    /// [`Self::advance`] by RK4 step by step: steps land on every event phase,
-    /// on the uniform phase grid and on every output sample time. Coefficients
-    /// are evaluated once per stage point (the end point of a step is the start
-    /// of the next unless an event lies between), and ε and net Δh only where
-    /// outputs are produced.
-    pub fn advance_rk4(
-        &self,
-        sim: &mut SimState,
-        drive: &DriveRamp,
-        dt: f64,
-        samples: usize,
-        mut sink: impl FnMut(&Outputs),
-    ) {
         let span = dt * samples as f64;
-        let law = PhaseLaw::new(
-            sim.phase,
-            self.system.mesh.pair.spec.pinion.teeth,
-            drive,
-            span,
-        );
+        let law = self.block_law(sim, drive, span);
         let forced = [true];
         let mut cols = [sim.state];
         // The stage point at the end of the last step, if it can start the next.
@@ -411,7 +411,7 @@ impl<'a> Simulator<'a> {
                 }
             };
             let m = motion(self.system, &p.coeffs, &cols[0], p.torque_nm, true);
-            sink(&outputs(self.system, &p.coeffs, &cols[0], &m));
+            sink(phase_start, &outputs(self.system, &p.coeffs, &cols[0], &m));
             let (mut s, mut lo) = (s_start, phase_start);
             let mut p0 = Some(p);
             while s < s_end {

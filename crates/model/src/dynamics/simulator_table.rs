@@ -18,7 +18,7 @@ use super::coefficients::{dynamic_coefficients, mesh_coefficients};
 use super::equations::{motion, outputs, Outputs, State, DOF};
 use super::propagator::{CycleTable, ToothBasis, N};
 use super::rk4::{rk4_step, StagePoint};
-use super::simulator::{BuildCounts, DriveRamp, PhaseLaw, SimState, Simulator};
+use super::simulator::{BuildCounts, DriveRamp, SimState, Simulator};
 use super::stage_grid::StageGrid;
 use crate::gear::rpm_to_rad_per_s;
 
@@ -240,22 +240,18 @@ impl Simulator<'_> {
     }
 
     /// [`Simulator::advance`] for a block at constant speed and torque through
-    /// the exact one-cycle propagator (the caller checked that it applies).
+    /// the exact one-cycle propagator (the caller checked that it applies);
+    /// `sink` gets each sample's mesh phase with its outputs.
     pub(super) fn advance_table(
         &self,
         sim: &mut SimState,
         drive: &DriveRamp,
         dt: f64,
         samples: usize,
-        mut sink: impl FnMut(&Outputs),
+        mut sink: impl FnMut(f64, &Outputs),
     ) {
         let span = dt * samples as f64;
-        let law = PhaseLaw::new(
-            sim.phase,
-            self.system.mesh.pair.spec.pinion.teeth,
-            drive,
-            span,
-        );
+        let law = self.block_law(sim, drive, span);
         let omega = rpm_to_rad_per_s(drive.speed_start_rpm);
         let torque = drive.torque_start_nm;
         // Taken out of the cache for the block (so a sink that re-enters the
@@ -300,7 +296,7 @@ impl Simulator<'_> {
             let p = walker.output_point(phase, k, s);
             let x = walker.state_at(phase, k, s, Some(&p));
             let m = motion(self.system, &p.coeffs, &x, p.torque_nm, true);
-            sink(&outputs(self.system, &p.coeffs, &x, &m));
+            sink(phase, &outputs(self.system, &p.coeffs, &x, &m));
         }
         let end = law.phase(span);
         let (k, s) = walker.locate(end);
