@@ -9,7 +9,7 @@ use gearnoise_session::compare::CompareReport;
 
 use crate::columns::Table;
 use crate::harmonics::finish;
-use crate::provenance::{push_provenance, Provenance};
+use crate::provenance::{push_provenance, ParamsColumns, Provenance};
 
 /// What one row describes, beyond its harmonic.
 #[derive(Default)]
@@ -44,6 +44,7 @@ pub fn comparison_table(
     provenance: &Provenance,
 ) -> Result<RecordBatch> {
     let mut t = Table::default();
+    let columns = ParamsColumns::of(params);
     let run = Scope {
         kind: "run",
         windows: Some(report.windows as u32),
@@ -58,7 +59,7 @@ pub fn comparison_table(
             measured_peak_rpm: Some(h.measured_peak_rpm),
             predicted_peak_rpm: Some(h.predicted_peak_rpm),
         };
-        push(&mut t, report, params, provenance, &run, &row);
+        push(&mut t, report, &columns, provenance, &run, &row);
     }
     for (k, s) in report.segments.iter().enumerate() {
         let scope = Scope {
@@ -78,7 +79,7 @@ pub fn comparison_table(
                 predicted_db: l.predicted_db,
                 ..Row::default()
             };
-            push(&mut t, report, params, provenance, &scope, &row);
+            push(&mut t, report, &columns, provenance, &scope, &row);
         }
     }
     for (w, p) in report.tracks.iter().enumerate() {
@@ -97,7 +98,7 @@ pub fn comparison_table(
                 predicted_db: pr,
                 ..Row::default()
             };
-            push(&mut t, report, params, provenance, &scope, &row);
+            push(&mut t, report, &columns, provenance, &scope, &row);
         }
     }
     finish(t)
@@ -106,7 +107,7 @@ pub fn comparison_table(
 fn push(
     t: &mut Table,
     report: &CompareReport,
-    params: &ParamSet,
+    columns: &ParamsColumns,
     provenance: &Provenance,
     scope: &Scope,
     row: &Row,
@@ -143,5 +144,5 @@ fn push(
         "samples",
         Some(report.alignment.delay_samples),
     );
-    push_provenance(t, provenance, params);
+    push_provenance(t, provenance, columns);
 }

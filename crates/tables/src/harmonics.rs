@@ -8,13 +8,14 @@ use gearnoise_core::error::{Error, Result};
 use gearnoise_model::analysis::{AnalysisReport, Grid, HarmonicRow, SweepPoint};
 
 use crate::columns::Table;
-use crate::provenance::{push_provenance, Provenance};
+use crate::provenance::{push_provenance, ParamsColumns, Provenance};
 
 /// One operating point: its index, swept values and parameter set.
 struct Point<'a> {
     index: u32,
     swept: Vec<(&'static str, f64, bool)>,
     params: &'a ParamSet,
+    columns: ParamsColumns,
 }
 
 /// The table of one `analyze` run: point 0, a row per harmonic, then a row
@@ -29,6 +30,7 @@ pub fn analysis_table(
         index: 0,
         swept: Vec::new(),
         params,
+        columns: ParamsColumns::of(params),
     };
     for row in report.harmonics.iter().chain(&report.orders) {
         push(&mut t, provenance, &point, Some(row), None);
@@ -58,6 +60,7 @@ pub fn sweep_table(
             index: k as u32,
             swept,
             params: &params,
+            columns: ParamsColumns::of(&params),
         };
         match &p.outcome {
             Ok(r) => {
@@ -121,5 +124,5 @@ fn push(
     t.f64("l_min_db", "dB re 20 µPa", spl.map(|l| l.min));
     t.f64("l_max_db", "dB re 20 µPa", spl.map(|l| l.max));
     t.text("error", error);
-    push_provenance(t, provenance, p);
+    push_provenance(t, provenance, &point.columns);
 }

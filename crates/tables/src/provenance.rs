@@ -55,12 +55,26 @@ impl Provenance {
     }
 }
 
+/// The parameter columns of one parameter set, made once for all its rows.
+pub(crate) struct ParamsColumns {
+    text: String,
+    hash: String,
+}
+
+impl ParamsColumns {
+    pub(crate) fn of(params: &ParamSet) -> Self {
+        let text = params_text(params);
+        let hash = hash_of(&text);
+        ParamsColumns { text, hash }
+    }
+}
+
 /// The provenance columns of one row, the last of every table.
-pub(crate) fn push_provenance(t: &mut Table, provenance: &Provenance, params: &ParamSet) {
+pub(crate) fn push_provenance(t: &mut Table, provenance: &Provenance, params: &ParamsColumns) {
     t.text("bag_path", provenance.bag_path.as_deref());
     t.time_ns("bag_start_time", provenance.bag_start_ns);
-    t.text("params_hash", Some(&params_hash(params)));
-    t.text("params_text", Some(&params_text(params)));
+    t.text("params_hash", Some(&params.hash));
+    t.text("params_text", Some(&params.text));
     t.text("gearnoise_version", Some(&provenance.version));
 }
 
@@ -73,7 +87,11 @@ pub fn params_text(params: &ParamSet) -> String {
 /// FNV-1a (64 bit) of [`params_text`], 16 lowercase hex digits
 /// (`params_hash`): equal parameter sets give equal hashes on every machine.
 pub fn params_hash(params: &ParamSet) -> String {
-    format!("{:016x}", fnv1a64(params_text(params).as_bytes()))
+    hash_of(&params_text(params))
+}
+
+fn hash_of(text: &str) -> String {
+    format!("{:016x}", fnv1a64(text.as_bytes()))
 }
 
 fn fnv1a64(bytes: &[u8]) -> u64 {

@@ -9,7 +9,7 @@ use gearnoise_messages::HarmonicSpl;
 
 use crate::columns::Table;
 use crate::harmonics::finish;
-use crate::provenance::{push_provenance, Provenance};
+use crate::provenance::{push_provenance, ParamsColumns, Provenance};
 
 /// The `reports` of a replay (in publishing order) of the bag `provenance`
 /// names, run on `params`.
@@ -19,6 +19,7 @@ pub fn replay_table(
     provenance: &Provenance,
 ) -> Result<RecordBatch> {
     let mut t = Table::default();
+    let columns = ParamsColumns::of(params);
     for (k, r) in reports.iter().enumerate() {
         for h in &r.harmonics {
             t.text("command", Some(&provenance.command));
@@ -42,7 +43,7 @@ pub fn replay_table(
             t.f64("l_py_db", "dB re 20 µPa", Some(h.spl_py_db));
             t.f64("l_min_db", "dB re 20 µPa", Some(h.spl_min_db));
             t.f64("l_max_db", "dB re 20 µPa", Some(h.spl_max_db));
-            push_provenance(&mut t, provenance, params);
+            push_provenance(&mut t, provenance, &columns);
         }
     }
     finish(t)
