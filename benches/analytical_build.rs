@@ -7,7 +7,7 @@ use gearnoise::excitation::stiffness::{analytical_table, AnalyticalOptions};
 use gearnoise::gear::GearPair;
 
 fn analytical_build(c: &mut Criterion) {
-    let pair = GearPair::from_params(&ParamSet::nasa_glenn()).expect("reference pair");
+    let pair = GearPair::from_params(&ParamSet::nasa_glenn().typed().gear).expect("reference pair");
     let options = AnalyticalOptions::default();
     c.bench_function("analytical_table nasa-glenn 201 positions", |b| {
         b.iter(|| analytical_table(black_box(&pair), black_box(&options)).expect("table"))

@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("dynamics");
     for (name, sets) in cases {
         let p = params(sets);
-        let system = GearSystem::from_params(&p).expect("reference system");
+        let system = GearSystem::from_params(&p.typed()).expect("reference system");
         let sim = Simulator::new(&system, 256);
         let drive = DriveRamp::constant(4875.0, 22.6);
         let dt = 1.0 / 51_200.0;
@@ -92,7 +92,7 @@ fn runup(c: &mut Criterion) {
                 sample_rate_hz: 25_600.0,
                 ..PipelineSettings::default()
             };
-            let mut pipe = Pipeline::new(&p, settings).expect("reference pipeline");
+            let mut pipe = Pipeline::new(&p.typed(), settings).expect("reference pipeline");
             let mut sum = 0.0;
             // Each input is offered once the blocks ending at or before its
             // stamp are done (as the node schedules them).
@@ -107,7 +107,7 @@ fn runup(c: &mut Criterion) {
             black_box(sum)
         })
     });
-    let system = GearSystem::from_params(&p).expect("reference system");
+    let system = GearSystem::from_params(&p.typed()).expect("reference system");
     let peer = Rk4Peer::new(&system, 128).expect("the peer runs the reference");
     let history: Vec<_> = samples
         .iter()

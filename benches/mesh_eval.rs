@@ -19,7 +19,7 @@ fn model(friction: &str, stiffness: &str) -> MeshModel {
         .expect("valid friction model");
     p.apply_set(&format!("mesh.stiffness.model={stiffness}"))
         .expect("valid stiffness model");
-    MeshModel::from_params(&p).expect("reference model")
+    MeshModel::from_params(&p.typed()).expect("reference model")
 }
 
 /// The same model with its simplified stiffness sampled into a 200-row table.

@@ -33,7 +33,7 @@ fn shaft(t_ns: u64) -> Received {
 
 fn step_block(c: &mut Criterion) {
     let settings = PipelineSettings::default();
-    let mut pipe = Pipeline::new(&ParamSet::nasa_glenn(), settings).expect("reference");
+    let mut pipe = Pipeline::new(&ParamSet::nasa_glenn().typed(), settings).expect("reference");
     let block_s = pipe.block_seconds();
     let push = |pipe: &mut Pipeline| {
         let time = pipe.time_after_blocks(1);

@@ -23,7 +23,7 @@ fn file_reason(e: &Error) -> (&str, &str, &str) {
 
 #[test]
 fn default_constants_are_86_and_80_db() {
-    let tf = TransferFunction::from_params(&ParamSet::nasa_glenn()).unwrap();
+    let tf = TransferFunction::from_params(&ParamSet::nasa_glenn().typed().acoustics).unwrap();
     let (lx, ly) = tf.magnitudes_db(2275.0).unwrap();
     assert!(close(lx, 86.0206, 1e-4), "{lx}");
     assert!(close(ly, 80.0000, 1e-4), "{ly}");
@@ -289,7 +289,7 @@ fn missing_file_is_a_file_error() {
     let mut p = ParamSet::nasa_glenn();
     p.apply_set("acoustics.transfer_function_file=/nonexistent/gamma.csv")
         .unwrap();
-    let e = TransferFunction::from_params(&p).unwrap_err();
+    let e = TransferFunction::from_params(&p.typed().acoustics).unwrap_err();
     assert_eq!(file_reason(&e).1, "/nonexistent/gamma.csv");
 }
 
@@ -297,7 +297,7 @@ fn nasa_rig() -> TransferFunction {
     let yaml = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch-configs/nasa_rig_transfer.yaml");
     let mut params = ParamSet::nasa_glenn();
     params.apply_file(&yaml).unwrap();
-    TransferFunction::from_params(&params).unwrap()
+    TransferFunction::from_params(&params.typed().acoustics).unwrap()
 }
 
 #[test]

@@ -8,7 +8,7 @@ use gearnoise::excitation::{mean_mesh_stiffness, MeshModel, StiffnessSource};
 use gearnoise::gear::GearPair;
 
 fn reference() -> GearPair {
-    GearPair::from_params(&ParamSet::nasa_glenn()).unwrap()
+    GearPair::from_params(&ParamSet::nasa_glenn().typed().gear).unwrap()
 }
 
 fn table(pair: &GearPair, positions: usize) -> StiffnessTable {
@@ -36,7 +36,7 @@ fn peak(t: &StiffnessTable) -> (f64, f64) {
 fn mesh_cycle(samples: usize) -> Vec<f64> {
     let mut p = ParamSet::nasa_glenn();
     p.apply_set("mesh.stiffness.model=analytical").unwrap();
-    let mesh = MeshModel::from_params(&p).unwrap();
+    let mesh = MeshModel::from_params(&p.typed()).unwrap();
     (0..samples)
         .map(|j| {
             mesh.evaluate(j as f64 / samples as f64, 500.0, 22.6)
@@ -205,7 +205,7 @@ fn pinion_and_sixty_tooth_gear() -> ParamSet {
 
 #[test]
 fn root_circle_above_base_circle_still_builds() {
-    let pair = GearPair::from_params(&pinion_and_sixty_tooth_gear()).unwrap();
+    let pair = GearPair::from_params(&pinion_and_sixty_tooth_gear().typed().gear).unwrap();
     assert!(pair.spec.gear.root_radius > pair.base_radius_g);
     assert!(pair.spec.pinion.root_radius < pair.base_radius_p);
     let t = table(&pair, 201);
@@ -226,7 +226,7 @@ fn root_circle_above_base_circle_still_builds() {
     // Through the parameters too.
     let mut p = pinion_and_sixty_tooth_gear();
     p.apply_set("mesh.stiffness.model=analytical").unwrap();
-    let source = StiffnessSource::from_params(&p, &pair).unwrap();
+    let source = StiffnessSource::from_params(&p.typed().mesh.stiffness, &pair).unwrap();
     assert_eq!(source, StiffnessSource::Table(t));
 }
 
@@ -234,8 +234,8 @@ fn root_circle_above_base_circle_still_builds() {
 fn parameters_select_the_analytical_table() {
     let mut p = ParamSet::nasa_glenn();
     p.apply_set("mesh.stiffness.model=analytical").unwrap();
-    let pair = GearPair::from_params(&p).unwrap();
-    let source = StiffnessSource::from_params(&p, &pair).unwrap();
+    let pair = GearPair::from_params(&p.typed().gear).unwrap();
+    let source = StiffnessSource::from_params(&p.typed().mesh.stiffness, &pair).unwrap();
     let direct = analytical_table(&pair, &AnalyticalOptions::default()).unwrap();
     assert_eq!(source, StiffnessSource::Table(direct));
 }

@@ -18,7 +18,7 @@ fn balance(sets: &[&str], per_cycle: usize) -> (f64, f64) {
     for s in sets {
         p.apply_set(s).unwrap();
     }
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let (rpm, torque) = (4875.0, 22.6);
     let omega = rpm_to_rad_per_s(rpm);
     let f_m = system.mesh.pair.mesh_frequency_hz(rpm);

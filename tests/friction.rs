@@ -19,7 +19,7 @@ fn params(model: &str) -> ParamSet {
 }
 
 fn mesh(model: &str) -> MeshModel {
-    MeshModel::from_params(&params(model)).unwrap()
+    MeshModel::from_params(&params(model).typed()).unwrap()
 }
 
 fn omega() -> f64 {
@@ -28,7 +28,7 @@ fn omega() -> f64 {
 
 #[test]
 fn models_are_read_from_the_parameters() {
-    let m = |name: &str| FrictionModel::from_params(&params(name));
+    let m = |name: &str| FrictionModel::from_params(&params(name).typed().friction);
     assert_eq!(m("none"), FrictionModel::None);
     assert_eq!(m("coulomb"), FrictionModel::Coulomb { mu0: 0.04 });
     assert_eq!(
@@ -305,7 +305,7 @@ fn every_model_is_finite_at_standstill() {
     ] {
         let mut p = gearnoise::config::ParamSet::nasa_glenn();
         p.apply_set(&format!("friction.model={model}")).unwrap();
-        let mesh = gearnoise::excitation::MeshModel::from_params(&p).unwrap();
+        let mesh = gearnoise::excitation::MeshModel::from_params(&p.typed()).unwrap();
         for i in 0..200 {
             let inst = mesh.evaluate(i as f64 / 200.0, 0.0, 22.6);
             for s in inst.slots() {

@@ -6,7 +6,7 @@ use gearnoise::gear::{rpm_to_rad_per_s, GearPair, PairSpec};
 use gearnoise::Error;
 
 fn reference() -> GearPair {
-    GearPair::from_params(&ParamSet::nasa_glenn()).expect("reference pair is valid")
+    GearPair::from_params(&ParamSet::nasa_glenn().typed().gear).expect("reference pair is valid")
 }
 
 /// A 20/40 pair of the same module, standard centre distance and proportions.
@@ -23,7 +23,7 @@ fn pair_20_40() -> GearPair {
     ] {
         p.apply_set(s).unwrap();
     }
-    GearPair::from_params(&p).expect("20/40 pair is valid")
+    GearPair::from_params(&p.typed().gear).expect("20/40 pair is valid")
 }
 
 fn assert_close(what: &str, got: f64, want: f64, tol: f64) {
@@ -295,7 +295,7 @@ fn contact_ratios_beyond_the_slot_arrays_are_rejected() {
     ] {
         p.apply_set(s).unwrap();
     }
-    match GearPair::from_params(&p) {
+    match GearPair::from_params(&p.typed().gear) {
         Err(Error::InvalidParameter { name, accepted, .. }) => {
             assert_eq!(name, "gear.pinion.outside_diameter_mm");
             assert!(accepted.contains("contact ratio < 4"), "{accepted}");
@@ -306,7 +306,7 @@ fn contact_ratios_beyond_the_slot_arrays_are_rejected() {
     p.apply_set("gear.pinion.outside_diameter_mm=202.4")
         .unwrap();
     p.apply_set("gear.gear.outside_diameter_mm=202.4").unwrap();
-    let g = GearPair::from_params(&p).expect("σ ≈ 3.8 is valid");
+    let g = GearPair::from_params(&p.typed().gear).expect("σ ≈ 3.8 is valid");
     assert!(
         g.contact_ratio > 3.0 && g.contact_ratio < 4.0,
         "σ = {}",

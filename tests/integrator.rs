@@ -23,7 +23,7 @@ fn elastic(system: &GearSystem, x: &PeerState) -> [f64; 5] {
 /// course), then the largest difference of the elastic coordinates relative
 /// to the largest coordinate.
 fn peer_vs_simulator(drive: DriveRamp, seconds: f64, peer_steps: usize) -> f64 {
-    let system = GearSystem::from_params(&ParamSet::nasa_glenn()).unwrap();
+    let system = GearSystem::from_params(&ParamSet::nasa_glenn().typed()).unwrap();
     let sim = Simulator::new(&system, 256);
     let mut state = SimState::default();
     let dt = 1.0 / 51_200.0;
@@ -75,7 +75,7 @@ fn rk4_peer_integrates_the_simulators_model_on_a_ramp() {
 fn rk4_peer_refuses_what_it_does_not_model() {
     let mut p = ParamSet::nasa_glenn();
     p.apply_set("mesh.stiffness.model=analytical").unwrap();
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let e = Rk4Peer::new(&system, 128).unwrap_err();
     assert!(e.to_string().contains("mesh.stiffness.model"), "{e}");
 }

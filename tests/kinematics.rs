@@ -7,7 +7,7 @@ use gearnoise::config::ParamSet;
 use gearnoise::gear::{pair_slots, rpm_to_rad_per_s, GearPair, MeshPhase, MeshPosition};
 
 fn reference() -> GearPair {
-    GearPair::from_params(&ParamSet::nasa_glenn()).unwrap()
+    GearPair::from_params(&ParamSet::nasa_glenn().typed().gear).unwrap()
 }
 
 fn pair_with_teeth(zp: u32, zg: u32) -> GearPair {
@@ -24,7 +24,7 @@ fn pair_with_teeth(zp: u32, zg: u32) -> GearPair {
     ] {
         p.apply_set(&s).unwrap();
     }
-    GearPair::from_params(&p).unwrap()
+    GearPair::from_params(&p.typed().gear).unwrap()
 }
 
 #[test]

@@ -14,7 +14,7 @@ fn model_with(sets: &[&str]) -> MeshModel {
     for s in sets {
         p.apply_set(s).unwrap();
     }
-    MeshModel::from_params(&p).unwrap()
+    MeshModel::from_params(&p.typed()).unwrap()
 }
 
 const RELIEF: [&str; 2] = [

@@ -18,7 +18,7 @@ fn system(sets: &[&str]) -> GearSystem {
     for s in sets {
         p.apply_set(s).unwrap();
     }
-    GearSystem::from_params(&p).unwrap()
+    GearSystem::from_params(&p.typed()).unwrap()
 }
 
 const HUGE_BEARINGS: [&str; 4] = [

@@ -35,7 +35,7 @@ fn max_db_gap(a: &AnalysisReport, b: &AnalysisReport) -> f64 {
 /// Minimum of the mesh force over 20 steady mesh cycles, N.
 fn min_mesh_force(sets: &[&str]) -> f64 {
     let p = params(sets);
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let (rpm, torque) = (p.f64("operating.speed_rpm"), p.f64("operating.torque_nm"));
     let f_m = system.mesh.pair.mesh_frequency_hz(rpm);
     let sim = Simulator::new(&system, 256);

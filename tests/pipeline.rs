@@ -16,7 +16,7 @@ fn sample(time: f64, speed_rpm: f64, torque_nm: f64) -> DriveSample {
 }
 
 fn run_steady(p: &ParamSet, seconds: f64) -> Pipeline {
-    let mut pipe = Pipeline::new(p, PipelineSettings::default()).unwrap();
+    let mut pipe = Pipeline::new(&p.typed(), PipelineSettings::default()).unwrap();
     let (rpm, torque) = (p.f64("operating.speed_rpm"), p.f64("operating.torque_nm"));
     pipe.push_drive(sample(0.0, rpm, torque)).unwrap();
     while pipe.time() < seconds {
@@ -66,7 +66,7 @@ fn order_tracked_levels_of_a_steady_input_match_the_steady_state_analysis() {
 #[test]
 fn blocks_follow_a_speed_ramp_and_keep_the_mesh_phase() {
     let p = ParamSet::nasa_glenn();
-    let mut pipe = Pipeline::new(&p, PipelineSettings::default()).unwrap();
+    let mut pipe = Pipeline::new(&p.typed(), PipelineSettings::default()).unwrap();
     let rpm = |t: f64| 1000.0 + 4000.0 * t; // 4000 rpm/s
     let mut last_phase = 0.0;
     for _ in 0..50 {
@@ -108,7 +108,7 @@ fn blocks_follow_a_speed_ramp_and_keep_the_mesh_phase() {
 #[test]
 fn bad_input_is_rejected_counted_and_the_last_good_input_stays() {
     let p = ParamSet::nasa_glenn();
-    let mut pipe = Pipeline::new(&p, PipelineSettings::default()).unwrap();
+    let mut pipe = Pipeline::new(&p.typed(), PipelineSettings::default()).unwrap();
     pipe.push_drive(sample(0.0, 3000.0, 22.6)).unwrap();
     let mut rejected = std::collections::BTreeMap::new();
     for bad in [
@@ -134,7 +134,7 @@ fn bad_input_is_rejected_counted_and_the_last_good_input_stays() {
 #[test]
 fn outputs_stop_when_the_input_goes_stale_and_resume_when_it_returns() {
     let p = ParamSet::nasa_glenn();
-    let mut pipe = Pipeline::new(&p, PipelineSettings::default()).unwrap();
+    let mut pipe = Pipeline::new(&p.typed(), PipelineSettings::default()).unwrap();
     assert!(
         matches!(pipe.step_block(), BlockOutcome::Stale { .. }),
         "no input at all"
@@ -164,7 +164,7 @@ fn harmonic_reports_give_the_window_means_of_speed_and_torque() {
     let p = ParamSet::nasa_glenn();
     let settings = PipelineSettings::default();
     let (revs, teeth) = (settings.revolutions as f64, 28.0);
-    let mut pipe = Pipeline::new(&p, settings).unwrap();
+    let mut pipe = Pipeline::new(&p.typed(), settings).unwrap();
     pipe.push_drive(sample(0.0, 3000.0, 22.6)).unwrap();
     pipe.push_drive(sample(0.5, 3600.0, 45.2)).unwrap();
     let mut checked = 0;
@@ -209,7 +209,7 @@ fn harmonic_reports_give_the_window_means_of_speed_and_torque() {
 #[test]
 fn skipping_stale_blocks_equals_stepping_them() {
     let p = ParamSet::nasa_glenn();
-    let mut stepped = Pipeline::new(&p, PipelineSettings::default()).unwrap();
+    let mut stepped = Pipeline::new(&p.typed(), PipelineSettings::default()).unwrap();
     stepped.push_drive(sample(0.0, 3000.0, 22.6)).unwrap();
     // Past the 0.5 s input timeout: from here on every block is stale.
     for _ in 0..60 {
@@ -383,7 +383,7 @@ fn one_propagator_per_operating_point_and_one_stage_grid_per_torque() {
         for s in sets {
             p.apply_set(s).unwrap();
         }
-        let mut pipe = Pipeline::new(&p, PipelineSettings::default()).unwrap();
+        let mut pipe = Pipeline::new(&p.typed(), PipelineSettings::default()).unwrap();
         for &(rpm, torque) in drive {
             // Two blocks at each operating point.
             for _ in 0..2 {
@@ -419,7 +419,8 @@ fn ticking_clock() -> f64 {
 #[test]
 fn build_timing_uses_the_lent_clock_and_leaves_results_alone() {
     let run = |clock: bool| {
-        let mut pipe = Pipeline::new(&ParamSet::nasa_glenn(), PipelineSettings::default()).unwrap();
+        let mut pipe =
+            Pipeline::new(&ParamSet::nasa_glenn().typed(), PipelineSettings::default()).unwrap();
         if clock {
             pipe.time_builds_with(ticking_clock);
         }
@@ -455,7 +456,7 @@ fn low_speed_accel(max_step_us: f64, interpolation: Interpolation) -> Vec<f64> {
         interpolation,
         ..PipelineSettings::default()
     };
-    let mut pipe = Pipeline::new(&ParamSet::nasa_glenn(), settings).unwrap();
+    let mut pipe = Pipeline::new(&ParamSet::nasa_glenn().typed(), settings).unwrap();
     // Every input up front (10 ms apart), so that linear interpolation ramps
     // each block from one to the next.
     for (k, rpm) in [1000.0, 1100.0, 1200.0, 1300.0, 1300.0, 1300.0]

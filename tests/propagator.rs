@@ -29,7 +29,7 @@ const RANDOM: &[&str] = &[
 ];
 
 fn steady(p: &ParamSet, method: Method, rk4: bool) -> PeriodicSolution {
-    let system = GearSystem::from_params(p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let cycles = if system.mesh.pinion_surface.is_uniform() && system.mesh.gear_surface.is_uniform()
     {
         1
@@ -125,7 +125,7 @@ fn transient_difference(
     samples: usize,
     steps_per_cycle: usize,
 ) -> f64 {
-    let system = GearSystem::from_params(p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let sim = Simulator::new(&system, steps_per_cycle);
     let dt = 1.0 / 51_200.0;
     let run = |reference: bool| {
@@ -219,7 +219,7 @@ fn run_up_in_constant_blocks_and_in_ramps_matches_rk4() {
     let d = transient_difference(&params(RANDOM), &held, 256, 1024);
     assert!(d < 1e-6, "held run-up: {d}");
     // Ramps take RK4; it converges with the step.
-    let system = GearSystem::from_params(&params(RANDOM)).unwrap();
+    let system = GearSystem::from_params(&params(RANDOM).typed()).unwrap();
     let run = |steps: usize| {
         let sim = Simulator::new(&system, steps);
         let mut s = SimState::default();
@@ -249,7 +249,7 @@ fn transient_harmonics_change_less_than_a_millibel_when_the_step_is_halved() {
     use gearnoise::acoustics::spectrum::single_sided_spectrum;
     use gearnoise::dynamics::Channel;
     let p = params(&["friction.model=smoothed_coulomb"]);
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let f_m = system.mesh.pair.mesh_frequency_hz(4875.0);
     let per_cycle = 256;
     let dt = 1.0 / (f_m * per_cycle as f64);
@@ -289,7 +289,7 @@ fn fast_static_te_has_the_bits_of_the_load_sharing_solve() {
         "undulation.pinion.amplitude_um=5",
         "gear.tip_relief.amount_um=15",
     ]);
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let load = 22.6 / system.mesh.pair.base_radius_p;
     for i in 0..20_000 {
         let inst = system.mesh.evaluate(i as f64 * 0.00713, 510.5, 22.6);
@@ -304,7 +304,7 @@ fn fast_static_te_has_the_bits_of_the_load_sharing_solve() {
 #[test]
 fn held_blocks_below_the_table_speed_take_rk4() {
     let p = params(RANDOM);
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let sim = Simulator::new(&system, 256);
     let drive = DriveRamp::constant(30.0, 22.6);
     let (mut a, mut b) = (SimState::default(), SimState::default());
@@ -345,7 +345,7 @@ fn one_stage_grid_per_torque_serves_every_speed() {
         ("1dof lti", &lti[..]),
         ("ste", &ste[..]),
     ] {
-        let system = GearSystem::from_params(&params(sets)).unwrap();
+        let system = GearSystem::from_params(&params(sets).typed()).unwrap();
         for rpm in [1000.0, 4875.0] {
             let omega = rpm_to_rad_per_s(rpm);
             let (free, own) = (
@@ -366,7 +366,7 @@ fn one_stage_grid_per_torque_serves_every_speed() {
     }
     // Speed-dependent friction is no such case: the grid must be evaluated at
     // the table's speed, and the maps then differ.
-    let ehl = GearSystem::from_params(&params(&["friction.model=xu_ehl"])).unwrap();
+    let ehl = GearSystem::from_params(&params(&["friction.model=xu_ehl"]).typed()).unwrap();
     let omega = rpm_to_rad_per_s(4875.0);
     assert_eq!(StageGrid::evaluation_speed(&ehl, omega), omega);
     assert_ne!(node_maps(&ehl, omega, 1.0), node_maps(&ehl, omega, omega));
@@ -375,7 +375,7 @@ fn one_stage_grid_per_torque_serves_every_speed() {
 #[test]
 fn without_reports_only_eps_and_net_dh_are_left_out() {
     use gearnoise::dynamics::Channel;
-    let system = GearSystem::from_params(&params(RANDOM)).unwrap();
+    let system = GearSystem::from_params(&params(RANDOM).typed()).unwrap();
     let dt = 1.0 / 51_200.0;
     // A held block (propagator) and a ramp (RK4).
     for drive in [

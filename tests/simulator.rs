@@ -17,7 +17,7 @@ fn params() -> ParamSet {
 #[test]
 fn transient_simulation_settles_on_the_periodic_steady_state() {
     let p = params();
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let (rpm, torque) = (4875.0, 22.6);
     let f_m = system.mesh.pair.mesh_frequency_hz(rpm);
     let per_cycle = 256;
@@ -66,7 +66,7 @@ fn same_inputs_give_the_same_outputs_whatever_the_block_split() {
     // 512-sample blocks), i.e. below 1e-4 dB in any level.
     const TOLERANCE: f64 = 2e-5;
     let p = ParamSet::nasa_glenn();
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let dt = 1.0 / 51_200.0;
     let held = |rpm: f64| DriveRamp {
         speed_start_rpm: rpm,
@@ -137,7 +137,7 @@ fn same_inputs_give_the_same_outputs_whatever_the_block_split() {
 #[test]
 fn mesh_phase_follows_the_speed_ramp() {
     let p = ParamSet::nasa_glenn();
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let sim = Simulator::new(&system, 64);
     let mut s = SimState::default();
     let drive = DriveRamp {
@@ -165,7 +165,7 @@ fn mesh_phase_follows_the_speed_ramp() {
 #[test]
 fn ramps_step_past_events_far_into_a_run() {
     let p = ParamSet::nasa_glenn();
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let sim = Simulator::new(&system, 256);
     let events = gearnoise::dynamics::grid::cycle_events(&system.mesh);
     let dt = 1.0 / 25_600.0;
@@ -198,7 +198,7 @@ fn ramps_step_past_events_far_into_a_run() {
 #[test]
 fn phased_advance_hands_each_sample_its_mesh_phase() {
     let p = ParamSet::nasa_glenn();
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let sim = Simulator::new(&system, 64);
     let ramp = DriveRamp {
         speed_start_rpm: 1000.0,

@@ -7,7 +7,7 @@ use gearnoise::dynamics::{
 };
 
 fn solve(p: &ParamSet, method: Method, steps: usize) -> PeriodicSolution {
-    let system = GearSystem::from_params(p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let cycles = 1;
     let op = OperatingPoint {
         speed_rpm: p.f64("operating.speed_rpm"),

@@ -11,7 +11,7 @@ fn model_with(sets: &[&str]) -> MeshModel {
     for s in sets {
         p.apply_set(s).unwrap();
     }
-    MeshModel::from_params(&p).unwrap()
+    MeshModel::from_params(&p.typed()).unwrap()
 }
 
 fn simplified(model: &MeshModel) -> &SimplifiedStiffness {
@@ -180,7 +180,7 @@ fn first_harmonic_is_about_a_quarter_at_ratio_one_and_a_half() {
 
 #[test]
 fn ramp_width_out_of_range_is_rejected() {
-    let g = GearPair::from_params(&ParamSet::nasa_glenn()).unwrap();
+    let g = GearPair::from_params(&ParamSet::nasa_glenn().typed().gear).unwrap();
     let sigma = g.contact_ratio;
     let w_max = (sigma - 1.0) / 2.0;
     for w in [0.0, -0.01, w_max, w_max + 1e-6, 0.3, 0.49] {
@@ -196,7 +196,7 @@ fn ramp_width_out_of_range_is_rejected() {
     // Through the parameters: inside the registry range, beyond (σ−1)/2.
     let mut p = ParamSet::nasa_glenn();
     p.apply_set("mesh.stiffness.ramp_width=0.3").unwrap();
-    match MeshModel::from_params(&p) {
+    match MeshModel::from_params(&p.typed()) {
         Err(Error::InvalidParameter { name, value, .. }) => {
             assert_eq!(name, "mesh.stiffness.ramp_width");
             assert_eq!(value, "0.3");

@@ -10,7 +10,7 @@ use gearnoise::gear::GearPair;
 use gearnoise::Error;
 
 fn pair() -> GearPair {
-    GearPair::from_params(&ParamSet::nasa_glenn()).unwrap()
+    GearPair::from_params(&ParamSet::nasa_glenn().typed().gear).unwrap()
 }
 
 fn simplified(pair: &GearPair) -> SimplifiedStiffness {
@@ -215,9 +215,9 @@ fn table_model_through_the_parameters() {
     p.apply_set("mesh.stiffness.model=table").unwrap();
     p.apply_set(&format!("mesh.stiffness.table_file={}", path.display()))
         .unwrap();
-    let table = MeshModel::from_params(&p).unwrap();
+    let table = MeshModel::from_params(&p.typed()).unwrap();
     assert!(matches!(table.stiffness, StiffnessSource::Table(_)));
-    let reference = MeshModel::from_params(&ParamSet::nasa_glenn()).unwrap();
+    let reference = MeshModel::from_params(&ParamSet::nasa_glenn().typed()).unwrap();
     assert!((table.mean_stiffness - 64.2e6).abs() < 1e-6 * 64.2e6);
     for i in 0..500 {
         let phase = f64::from(i) / 500.0;
@@ -229,13 +229,13 @@ fn table_model_through_the_parameters() {
     let mut q = ParamSet::nasa_glenn();
     q.apply_set("mesh.stiffness.model=table").unwrap();
     assert!(matches!(
-        MeshModel::from_params(&q),
+        MeshModel::from_params(&q.typed()),
         Err(Error::InvalidParameter { ref name, .. }) if name == "mesh.stiffness.table_file"
     ));
     let missing = dir.path().join("missing.csv");
     q.apply_set(&format!("mesh.stiffness.table_file={}", missing.display()))
         .unwrap();
-    match MeshModel::from_params(&q) {
+    match MeshModel::from_params(&q.typed()) {
         Err(Error::File { name, path, .. }) => {
             assert_eq!(name, "mesh.stiffness.table_file");
             assert!(path.ends_with("missing.csv"));
@@ -263,6 +263,6 @@ fn table_file_in_yaml_resolves_against_the_yaml_folder() {
         std::path::Path::new(p.word("mesh.stiffness.table_file")),
         dir.path().join("tables/k.csv")
     );
-    let m = MeshModel::from_params(&p).unwrap();
+    let m = MeshModel::from_params(&p.typed()).unwrap();
     assert!(matches!(m.stiffness, StiffnessSource::Table(_)));
 }

@@ -500,7 +500,7 @@ fn response_peak(sets: &[&str; 2], f_r: f64, harmonic: usize, ch: Channel) -> f6
     if !friction.is_empty() {
         p.apply_set(friction).unwrap();
     }
-    let system = GearSystem::from_params(&p).unwrap();
+    let system = GearSystem::from_params(&p.typed()).unwrap();
     let torque_nm = p.f64("operating.torque_nm");
     let response = |f: f64| {
         let f_m = f / harmonic as f64;

@@ -41,7 +41,7 @@ pub fn params(sets: &[&str]) -> ParamSet {
 
 /// The mesh model of the reference parameters with `sets` applied.
 pub fn model(sets: &[&str]) -> MeshModel {
-    MeshModel::from_params(&params(sets)).unwrap_or_else(|e| panic!("{sets:?}: {e}"))
+    MeshModel::from_params(&params(sets).typed()).unwrap_or_else(|e| panic!("{sets:?}: {e}"))
 }
 
 /// Net Δh (m) at Φ (mesh cycles).
@@ -269,5 +269,5 @@ fn uniformity_flags() {
 
 /// The geometry of the reference parameters with `sets` applied.
 pub fn pair(sets: &[&str]) -> GearPair {
-    GearPair::from_params(&params(sets)).expect("valid pair")
+    GearPair::from_params(&params(sets).typed().gear).expect("valid pair")
 }

@@ -100,7 +100,7 @@ fn lti_time_integration_agrees_with_its_frequency_response() {
             "undulation.pinion.kind=periodic",
             "undulation.pinion.amplitude_um=0.8",
         ]);
-        let system = GearSystem::from_params(&p).unwrap();
+        let system = GearSystem::from_params(&p.typed()).unwrap();
         let op = OperatingPoint {
             speed_rpm: 4875.0,
             torque_nm: 22.6,

@@ -160,12 +160,11 @@ pub fn run(args: &BenchArgs) -> crate::Result<()> {
     if args.session {
         return bench_session(&params, args.seconds);
     }
-    let system = GearSystem::from_params(&params)?;
-    let rpm = params.f64("operating.speed_rpm");
-    let torque = params.f64("operating.torque_nm");
-    let steps = params.int("analysis.steps_per_cycle") as usize;
-    let sim =
-        Simulator::new(&system, steps).with_max_step(params.f64("analysis.max_step_us") * 1e-6);
+    let typed = params.typed();
+    let system = GearSystem::from_params(&typed)?;
+    let (rpm, torque) = (typed.operating.speed_rpm, typed.operating.torque_nm);
+    let steps = typed.analysis.steps_per_cycle as usize;
+    let sim = Simulator::new(&system, steps).with_max_step(typed.analysis.max_step_us * 1e-6);
     let dt = 1.0 / args.sample_rate_hz;
     let samples = (args.seconds * args.sample_rate_hz).round() as usize;
     let total = samples.max(1) as f64;

@@ -15,10 +15,8 @@ use crate::session::{Input, InputKind, Output, Received, Session};
 /// The session at a constant operating point: per-block cost of what the node runs.
 pub fn bench_session(params: &ParamSet, seconds: f64) -> crate::Result<()> {
     let mut session = Session::new(params)?;
-    let (rpm, torque) = (
-        params.f64("operating.speed_rpm"),
-        params.f64("operating.torque_nm"),
-    );
+    let operating = params.typed().operating;
+    let (rpm, torque) = (operating.speed_rpm, operating.torque_nm);
     const T0: u64 = 1_800_000_000_000_000_000;
     const INPUT_NS: u64 = 10_000_000;
     let inputs = (seconds * 100.0).round() as u64;
@@ -114,8 +112,8 @@ pub fn bench_replay(bag: &Path, config: &RecordedConfigArgs, peer: bool) -> crat
         // The grid sets both the accuracy and the speed (docs/recording.md).
         println!(
             "grid: analysis.steps_per_cycle = {}, analysis.max_step_us = {}",
-            params.int("analysis.steps_per_cycle"),
-            params.f64("analysis.max_step_us")
+            params.typed().analysis.steps_per_cycle,
+            params.typed().analysis.max_step_us
         );
         if let Some((seconds, steps)) = peer_run {
             print_peer(
@@ -184,7 +182,7 @@ fn time_peer(
     history: &[(f64, f64, f64)],
     run: &mut Option<(f64, u64)>,
 ) -> crate::Result<(f64, Option<f64>)> {
-    let system = crate::dynamics::GearSystem::from_params(params)?;
+    let system = crate::dynamics::GearSystem::from_params(&params.typed())?;
     let (&(end, _, _), samples) = history.split_last().unwrap_or((&(0.0, 0.0, 0.0), &[]));
     let pieces = held_pieces(samples, end);
     time_pieces(&system, &pieces, run)

@@ -35,7 +35,7 @@ struct ModesJson {
 
 pub fn run(args: &ModesArgs) -> crate::Result<()> {
     let params = args.config.load()?;
-    let system = GearSystem::from_params(&params)?;
+    let system = GearSystem::from_params(&params.typed())?;
     let modes = natural_frequencies(&system);
     if args.json {
         let doc = ModesJson {

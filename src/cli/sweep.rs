@@ -314,7 +314,7 @@ fn speed_plots(
     // Natural frequencies do not depend on the speed: those of the slice's
     // first point, which is grid point 0.
     let params = grid.params(base, 0)?;
-    let system = GearSystem::from_params(&params)?;
+    let system = GearSystem::from_params(&params.typed())?;
     let modes = natural_frequencies(&system);
     let naturals: Vec<f64> = if params.word("analysis.model").starts_with("6dof") {
         modes.six_dof_hz.to_vec()

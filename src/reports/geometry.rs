@@ -110,15 +110,15 @@ const SAMPLES_PER_CYCLE: usize = 512;
 
 /// Build the report for a parameter set.
 pub fn geometry_report(p: &ParamSet) -> Result<GeometryReport> {
-    let model = MeshModel::from_params(p)?;
+    let typed = p.typed();
+    let model = MeshModel::from_params(&typed)?;
     let g = &model.pair;
     let mm = 1e3;
     let per = |a: f64, b: f64| PerGear {
         pinion: a * mm,
         gear: b * mm,
     };
-    let speed = p.f64("operating.speed_rpm");
-    let torque = p.f64("operating.torque_nm");
+    let (speed, torque) = (typed.operating.speed_rpm, typed.operating.torque_nm);
     let f_m = g.mesh_frequency_hz(speed);
     let points = [
         g.u_start,
@@ -202,7 +202,7 @@ pub fn geometry_report(p: &ParamSet) -> Result<GeometryReport> {
         mesh_period_ms: if f_m > 0.0 { 1e3 / f_m } else { f64::INFINITY },
         hunting_period_cycles: g.hunting_cycles(),
         mesh_stiffness: StiffnessSummary {
-            model: p.word("mesh.stiffness.model").to_string(),
+            model: typed.mesh.stiffness.model.word().to_string(),
             mean_mn_per_m: k_mean * 1e-6,
             normalised_harmonics: (1..=5).map(|n| k_spec[n].norm() / k_mean).collect(),
             min_mn_per_m: k.iter().copied().fold(f64::INFINITY, f64::min) * 1e-6,

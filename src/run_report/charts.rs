@@ -197,8 +197,8 @@ pub fn charts(report: &RunReport) -> Result<Vec<Chart>> {
         }
     }
     if let Some((lo, hi)) = run.speed_range(&report.levels).filter(|(lo, hi)| hi > lo) {
-        let teeth = u32::try_from(report.params.int("gear.pinion.teeth")).unwrap_or(1);
-        let n = usize::try_from(report.params.int("analysis.harmonics")).unwrap_or(1);
+        let typed = report.params.typed();
+        let (teeth, n) = (typed.gear.pinion.teeth, typed.analysis.harmonics as usize);
         let paths = campbell(
             dir.join("campbell"),
             &format!(

@@ -189,14 +189,15 @@ pub fn assemble(
             (levels, source)
         }
     };
-    let modes = natural_frequencies(&GearSystem::from_params(&params)?);
-    let (naturals_hz, naturals_model) = if params.word("analysis.model").starts_with("6dof") {
+    let typed = params.typed();
+    let modes = natural_frequencies(&GearSystem::from_params(&typed)?);
+    let (naturals_hz, naturals_model) = if typed.analysis.model.is_six_dof() {
         (modes.six_dof_hz[1..].to_vec(), "6DOF LTI")
     } else {
         (modes.one_dof_hz.clone(), "1DOF LTI")
     };
-    let teeth = u32::try_from(params.int("gear.pinion.teeth")).unwrap_or(1);
-    let harmonics = usize::try_from(params.int("analysis.harmonics")).unwrap_or(1);
+    let teeth = typed.gear.pinion.teeth;
+    let harmonics = typed.analysis.harmonics as usize;
     let found = match run.speed_range(&levels) {
         Some(range) => crossings(&naturals_hz, harmonics, teeth, range, &run.drive),
         None => Vec::new(),

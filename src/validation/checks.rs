@@ -66,7 +66,7 @@ fn modes_of(base: &ParamSet, sets: &[&str], thesis: &[f64; 5], tol: f64) -> Resu
     for s in sets {
         p.apply_set(s)?;
     }
-    let modes = natural_frequencies(&GearSystem::from_params(&p)?);
+    let modes = natural_frequencies(&GearSystem::from_params(&p.typed())?);
     Ok((0..5)
         .map(|i| {
             let q = format!("f_{} [Hz]", i + 2);
@@ -90,7 +90,7 @@ fn modes_stiff(base: &ParamSet) -> Result<Vec<Sample>> {
 }
 
 fn mode_1dof(base: &ParamSet) -> Result<Vec<Sample>> {
-    let modes = natural_frequencies(&GearSystem::from_params(base)?);
+    let modes = natural_frequencies(&GearSystem::from_params(&base.typed())?);
     Ok(vec![sample(
         "f_2 of the 1DOF [Hz]".into(),
         t::MODE_1DOF_HZ,

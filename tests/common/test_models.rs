@@ -101,7 +101,7 @@ impl<A> TestModel<A> {
     }
 
     pub fn system(&self) -> GearSystem {
-        GearSystem::from_params(&self.params()).unwrap()
+        GearSystem::from_params(&self.params().typed()).unwrap()
     }
 }
 

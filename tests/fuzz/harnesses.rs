@@ -263,7 +263,7 @@ pub fn param_set(data: &[u8]) {
 fn pair() -> &'static gearnoise::gear::GearPair {
     static PAIR: OnceLock<gearnoise::gear::GearPair> = OnceLock::new();
     PAIR.get_or_init(|| {
-        MeshModel::from_params(&ParamSet::nasa_glenn())
+        MeshModel::from_params(&ParamSet::nasa_glenn().typed())
             .expect("reference model")
             .pair
     })

@@ -12,7 +12,7 @@ fn list(values: &[f64]) -> String {
 
 fn error(sets: &[&str]) -> String {
     let p: ParamSet = params(sets);
-    MeshModel::from_params(&p)
+    MeshModel::from_params(&p.typed())
         .expect_err("should be rejected")
         .to_string()
 }

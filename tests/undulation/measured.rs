@@ -168,7 +168,7 @@ fn trace_error(dir: &Path, name: &str, text: &str) -> (String, PathBuf) {
         "undulation.pinion.kind=measured",
         &file_set("pinion", &path),
     ]);
-    let e = MeshModel::from_params(&p).expect_err("bad trace file");
+    let e = MeshModel::from_params(&p.typed()).expect_err("bad trace file");
     (e.to_string(), path)
 }
 
@@ -240,13 +240,15 @@ fn bad_trace_files_are_rejected_with_file_and_line() {
         "undulation.pinion.kind=measured",
         &file_set("pinion", &absent),
     ]);
-    let e = MeshModel::from_params(&p)
+    let e = MeshModel::from_params(&p.typed())
         .expect_err("missing file")
         .to_string();
     assert!(e.contains(param) && e.contains("absent.csv"), "{e}");
 
     let p = params(&["undulation.gear.kind=measured"]);
-    let e = MeshModel::from_params(&p).expect_err("no file").to_string();
+    let e = MeshModel::from_params(&p.typed())
+        .expect_err("no file")
+        .to_string();
     assert!(
         e.contains("undulation.gear.trace_file") && e.contains("coordinate_mm"),
         "{e}"

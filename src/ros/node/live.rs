@@ -94,11 +94,12 @@ pub fn run(
     env: DdsEnv,
     stop: Arc<AtomicBool>,
 ) -> Result<NodeSummary> {
-    let settings = SessionSettings::from_params(&params)?;
+    let typed = params.typed();
+    let settings = SessionSettings::from_params(&typed)?;
     let block_s = settings.pipeline.block_samples as f64 / settings.pipeline.sample_rate_hz;
     let mut session = Session::new(&params)?;
     let names = resolved_names(ros);
-    let sim_time = params.flag("use_sim_time");
+    let sim_time = typed.use_sim_time;
     let compare: Option<CompareConfig> = session.compare_config().cloned();
     let name = ros
         .node_name
@@ -113,16 +114,14 @@ pub fn run(
     })?;
     let fqn = node_name.fully_qualified_name();
     session.set_node_name(Some(fqn.clone()));
-    let record_dir = params.word("record.dir").to_string();
-    let mut recorder = if record_dir.is_empty() {
-        None
-    } else {
-        Some(SessionRecorder::create(
-            std::path::Path::new(&record_dir),
+    let mut recorder = match &typed.record.dir {
+        None => None,
+        Some(record_dir) => Some(SessionRecorder::create(
+            record_dir,
             &params,
             &names,
             Some(&fqn),
-        )?)
+        )?),
     };
     if let Some(rec) = recorder.as_mut().filter(|_| sim_time) {
         rec.add_clock(&names.clock)?;

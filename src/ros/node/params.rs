@@ -50,10 +50,8 @@ pub fn check_change(
              restart the node with `--ros-args -p {name}:=VALUE`"
         ));
     }
-    let (lo, hi) = (
-        trial.f64("node.min_torque_nm"),
-        trial.f64("node.max_torque_nm"),
-    );
+    let node = trial.typed().node;
+    let (lo, hi) = (node.min_torque_nm, node.max_torque_nm);
     if lo > hi {
         return Err(format!(
             "node.min_torque_nm = {lo} above node.max_torque_nm = {hi}: accepted min ≤ max"

@@ -80,25 +80,17 @@ const fn p(
     }
 }
 
+use super::typed::choice::{
+    AccelUnit, Compression, Coordinate, Damping, Excitation, FreezeTarget, FrictionModel,
+    Interpolation, MeasuredType, ModelKind, PhaseDistribution, PredictedField, StiffnessModel,
+    UndulationKind,
+};
 use DefaultValue::{EmptyList, Float as F, Int as I, Word as W};
 
 /// Undulation kinds (docs/model.md §4).
-pub const UNDULATION_KINDS: &[&str] = &[
-    "smooth",
-    "sinusoidal",
-    "periodic",
-    "random_phase",
-    "random_height",
-    "measured",
-];
+pub const UNDULATION_KINDS: &[&str] = UndulationKind::WORDS;
 /// Random phase distributions (docs/model.md §4).
-pub const PHASE_DISTRIBUTIONS: &[&str] = &[
-    "uniform",
-    "exponential",
-    "chi_square",
-    "poisson",
-    "rayleigh",
-];
+pub const PHASE_DISTRIBUTIONS: &[&str] = PhaseDistribution::WORDS;
 
 macro_rules! undulation_params {
     ($gear:literal) => {
@@ -111,7 +103,7 @@ macro_rules! undulation_params {
               "mesh harmonic N of a sinusoidal undulation (κ = 2πN/p_b, roll coordinate)"),
             p(concat!("undulation.", $gear, ".wavenumber_per_m"), "1/m", float(0.0, 1.0e7), F(800.0),
               "κ/2π in cycles per metre (periodic, random_phase, random_height)"),
-            p(concat!("undulation.", $gear, ".coordinate"), "-", Kind::Choice(&["arc", "roll"]), W("arc"),
+            p(concat!("undulation.", $gear, ".coordinate"), "-", Kind::Choice(Coordinate::WORDS), W("arc"),
               "profile coordinate ζ: involute arc s from the base circle, or roll distance u − u_A"),
             p(concat!("undulation.", $gear, ".phase_rad"), "rad", float(-1000.0, 1000.0), F(0.5),
               "phase φ of the undulation (sinusoidal, periodic, random_height)"),
@@ -158,7 +150,7 @@ const HEAD: &[ParamSpec] = &[
     p("bearings.gear.kx_mn_per_m", "MN/m", positive(1.0e6), F(6.9), "gear bearing stiffness along the line of action"),
     p("bearings.gear.ky_mn_per_m", "MN/m", positive(1.0e6), F(6.9), "gear bearing stiffness off the line of action"),
     p("bearings.damping_ratio", "-", float(0.0, 2.0), F(0.05), "bearing damping ratio ζ_b (c = 2ζ_b√(km))"),
-    p("mesh.stiffness.model", "-", Kind::Choice(&["simplified", "table", "analytical"]), W("simplified"),
+    p("mesh.stiffness.model", "-", Kind::Choice(StiffnessModel::WORDS), W("simplified"),
       "source of the pair stiffness k_pair(ū) (docs/model.md §3)"),
     p("mesh.stiffness.mean_mn_per_m", "MN/m", positive(1.0e5), F(64.2), "mean mesh stiffness k̄ of the simplified model"),
     p("mesh.stiffness.double_to_single_ratio", "-", float(1.0, 4.0), F(1.5), "r = k_H/k_L of the simplified model"),
@@ -167,7 +159,7 @@ const HEAD: &[ParamSpec] = &[
     p("mesh.stiffness.table_file", "path", Kind::Path, W(""),
       "CSV stiffness table: roll_position or roll_angle_deg, stiffness_n_per_m, optional torque_nm"),
     p("mesh.damping_ratio", "-", float(0.0, 2.0), F(0.05), "mean mesh damping ratio ζ_m"),
-    p("friction.model", "-", Kind::Choice(&["none", "coulomb", "benedict_kelley", "xu_ehl", "smoothed_coulomb"]),
+    p("friction.model", "-", Kind::Choice(FrictionModel::WORDS),
       W("coulomb"), "sliding friction model (docs/model.md §5)"),
     p("friction.mu0", "-", float(0.0, 1.0), F(0.04), "Coulomb coefficient μ0 (also μ_avg of smoothed_coulomb)"),
     p("friction.viscosity_mpa_s", "mPa·s", positive(1.0e5), F(15.0), "lubricant dynamic viscosity η"),
@@ -177,7 +169,7 @@ const HEAD: &[ParamSpec] = &[
 
 /// Excitation, operating point and acoustics parameters.
 const TAIL: &[ParamSpec] = &[
-    p("excitation", "-", Kind::Choice(&["undulation", "ste"]), W("undulation"),
+    p("excitation", "-", Kind::Choice(Excitation::WORDS), W("undulation"),
       "dynamic excitation: per-pair Δh_i(t), or the static transmission error ε(t)"),
     p("operating.speed_rpm", "rpm", float(0.0, 100000.0), F(4875.0), "pinion speed"),
     p("operating.torque_nm", "N·m", float(0.0, 100000.0), F(22.6), "pinion torque T_p"),
@@ -192,14 +184,14 @@ const ANALYSIS: &[ParamSpec] = &[
     p(
         "analysis.model",
         "-",
-        Kind::Choice(&["6dof-ltv", "1dof-ltv", "6dof-lti", "1dof-lti"]),
+        Kind::Choice(ModelKind::WORDS),
         W("6dof-ltv"),
         "dynamic model (docs/model.md §6–§7)",
     ),
     p(
         "analysis.freeze",
         "-",
-        Kind::ChoiceList(&["stiffness", "friction", "moment_arm"]),
+        Kind::ChoiceList(FreezeTarget::WORDS),
         EmptyList,
         "time-varying parameters held at their mesh-cycle mean in the LTV models",
     ),
@@ -213,7 +205,7 @@ const ANALYSIS: &[ParamSpec] = &[
     p(
         "analysis.damping",
         "-",
-        Kind::Choice(&["physical", "modal"]),
+        Kind::Choice(Damping::WORDS),
         W("physical"),
         "damping: physical (bearing and mesh dampers) or modal (constant C from the mean-stiffness modes, thesis eq. 29; LTI and LTV)",
     ),
@@ -259,7 +251,7 @@ const NODE: &[ParamSpec] = &[
       "model time advanced per computed block"),
     p("node.sample_rate_hz", "Hz", float(1000.0, 1.0e6), F(51_200.0),
       "output sample rate of VibrationBlock"),
-    p("node.interpolation", "-", Kind::Choice(&["hold", "linear"]), W("hold"),
+    p("node.interpolation", "-", Kind::Choice(Interpolation::WORDS), W("hold"),
       "speed/torque between stamped input samples: held, or linearly interpolated"),
     p("node.input_timeout_s", "s", positive(60.0), F(0.5),
       "no speed input for longer than this: diagnostics STALE, outputs stop until input returns"),
@@ -291,7 +283,7 @@ const RECORD: &[ParamSpec] = &[
     p(
         "record.compression",
         "-",
-        Kind::Choice(&["zstd", "none"]),
+        Kind::Choice(Compression::WORDS),
         W("zstd"),
         "chunk compression",
     ),
@@ -319,12 +311,7 @@ const RECORD: &[ParamSpec] = &[
 ];
 
 /// Message types a measured stream of the live comparison may have.
-pub const MEASURED_TYPES: &[&str] = &[
-    "sensor_msgs/msg/Imu",
-    "geometry_msgs/msg/AccelStamped",
-    "std_msgs/msg/Float64MultiArray",
-    "gearnoise_msgs/msg/VibrationBlock",
-];
+pub const MEASURED_TYPES: &[&str] = MeasuredType::WORDS;
 
 /// The node's live comparison with a measured accelerometer topic (as
 /// `gearnoise compare` on a recording; docs/node.md).
@@ -335,7 +322,7 @@ const COMPARE: &[ParamSpec] = &[
       "message type of compare.measured_topic"),
     p("compare.measured_field", "-", Kind::Text, W("linear_acceleration.x"),
       "numeric field of the measured messages (dotted path; a scalar = one sample per message, an array = a block)"),
-    p("compare.unit", "-", Kind::Choice(&["m/s2", "g"]), W("m/s2"),
+    p("compare.unit", "-", Kind::Choice(AccelUnit::WORDS), W("m/s2"),
       "unit of the measured values"),
     p("compare.sensitivity", "-", positive(1.0e6), F(1.0),
       "measured values per compare.unit (e.g. 0.1 for 100 mV/g recorded in V)"),
@@ -343,7 +330,7 @@ const COMPARE: &[ParamSpec] = &[
       "sample rate of measured blocks without a sample_rate_hz field, e.g. Float64MultiArray (0 = from the message)"),
     p("compare.delay_s", "s", float(-10.0, 10.0), F(0.0),
       "delay removed from the measured stream before comparing (positive = measured later)"),
-    p("compare.predicted_field", "-", Kind::Choice(&["accel_px", "accel_py", "accel_gx", "accel_gy"]), W("accel_px"),
+    p("compare.predicted_field", "-", Kind::Choice(PredictedField::WORDS), W("accel_px"),
       "predicted acceleration compared with the measured stream"),
 ];
 

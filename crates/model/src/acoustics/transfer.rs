@@ -27,7 +27,7 @@ use std::path::Path;
 
 use rustfft::num_complex::Complex;
 
-use crate::config::ParamSet;
+use crate::config::typed::AcousticsParams;
 use crate::error::{Error, Result};
 use crate::excitation::csv::NumericCsv;
 
@@ -123,12 +123,10 @@ impl TransferFunction {
 
     /// Build from the `acoustics.*` parameters: the CSV file when
     /// `acoustics.transfer_function_file` is non-empty, else the constants.
-    pub fn from_params(params: &ParamSet) -> Result<Self> {
-        let file = params.word(FILE_PARAM);
-        if file.is_empty() {
-            Self::constant(params.f64(GAMMA_X_PARAM), params.f64(GAMMA_Y_PARAM))
-        } else {
-            Self::from_csv_file(Path::new(file))
+    pub fn from_params(a: &AcousticsParams) -> Result<Self> {
+        match &a.transfer_function_file {
+            None => Self::constant(a.gamma_x_pa_per_g, a.gamma_y_pa_per_g),
+            Some(file) => Self::from_csv_file(file),
         }
     }
 

@@ -2,15 +2,20 @@
 //! (issue 19): each gives a one-line warning instead of being silently
 //! ignored.
 
+use crate::config::choice::{Damping, FrictionModel, StiffnessModel};
 use crate::config::ParamSet;
 
 /// Which parameters a setting leaves unused: (parameter, applies?, to what).
 fn rules(p: &ParamSet) -> Vec<(&'static str, bool, &'static str)> {
-    let lti = p.word("analysis.model").ends_with("-lti");
-    let friction = p.word("friction.model");
-    let stiffness = p.word("mesh.stiffness.model");
-    let simplified = stiffness == "simplified";
-    let lubricated = matches!(friction, "benedict_kelley" | "xu_ehl");
+    let p = p.typed();
+    let lti = p.analysis.model.is_lti();
+    let friction = p.friction.model;
+    let stiffness = p.mesh.stiffness.model;
+    let simplified = stiffness == StiffnessModel::Simplified;
+    let lubricated = matches!(
+        friction,
+        FrictionModel::BenedictKelley | FrictionModel::XuEhl
+    );
     vec![
         (
             "analysis.freeze",
@@ -19,7 +24,7 @@ fn rules(p: &ParamSet) -> Vec<(&'static str, bool, &'static str)> {
         ),
         (
             "analysis.modal_damping_ratio",
-            p.word("analysis.damping") == "modal",
+            p.analysis.damping == Damping::Modal,
             "analysis.damping = modal",
         ),
         (
@@ -39,12 +44,15 @@ fn rules(p: &ParamSet) -> Vec<(&'static str, bool, &'static str)> {
         ),
         (
             "mesh.stiffness.table_file",
-            stiffness == "table",
+            stiffness == StiffnessModel::Table,
             "mesh.stiffness.model = table",
         ),
         (
             "friction.mu0",
-            matches!(friction, "coulomb" | "smoothed_coulomb") || (lti && friction != "none"),
+            matches!(
+                friction,
+                FrictionModel::Coulomb | FrictionModel::SmoothedCoulomb
+            ) || (lti && friction != FrictionModel::None),
             "friction.model = coulomb | smoothed_coulomb (and the LTI models)",
         ),
         (
@@ -59,7 +67,7 @@ fn rules(p: &ParamSet) -> Vec<(&'static str, bool, &'static str)> {
         ),
         (
             "friction.smoothing_per_m",
-            friction == "smoothed_coulomb",
+            friction == FrictionModel::SmoothedCoulomb,
             "friction.model = smoothed_coulomb",
         ),
     ]

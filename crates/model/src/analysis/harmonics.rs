@@ -135,13 +135,14 @@ pub fn analyze_system(
     params: &ParamSet,
     method: Method,
 ) -> Result<AnalysisReport> {
-    let harmonics = params.int("analysis.harmonics") as usize;
+    let typed = params.typed();
+    let harmonics = typed.analysis.harmonics as usize;
     let cycles = excitation_cycles(system);
     let op = OperatingPoint {
-        speed_rpm: params.f64("operating.speed_rpm"),
-        torque_nm: params.f64("operating.torque_nm"),
+        speed_rpm: typed.operating.speed_rpm,
+        torque_nm: typed.operating.torque_nm,
     };
-    let steps = params.int("analysis.steps_per_cycle") as usize;
+    let steps = typed.analysis.steps_per_cycle as usize;
     if 2 * harmonics >= steps {
         return Err(crate::error::Error::invalid(
             "analysis.harmonics",
@@ -155,7 +156,7 @@ pub fn analyze_system(
     let cycle_s = 1.0 / system.mesh.pair.mesh_frequency_hz(op.speed_rpm);
     let steps = crate::dynamics::stability::steps_per_cycle(system, cycle_s, steps)?;
     let settings = SolverSettings::new(steps, harmonics, cycles);
-    let gamma = TransferFunction::from_params(params)?;
+    let gamma = TransferFunction::from_params(&typed.acoustics)?;
     let method = if system.contact_loss {
         Method::Transient // contact loss makes the model nonlinear: no monodromy
     } else {
@@ -224,6 +225,6 @@ fn apply_modal_frequency_response(system: &GearSystem, sol: &mut PeriodicSolutio
 
 /// Build the system from `params` and analyze its operating point.
 pub fn analyze(params: &ParamSet, method: Method) -> Result<AnalysisReport> {
-    let system = GearSystem::from_params(params)?;
+    let system = GearSystem::from_params(&params.typed())?;
     analyze_system(&system, params, method)
 }

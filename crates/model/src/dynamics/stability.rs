@@ -139,7 +139,7 @@ mod tests {
 
     #[test]
     fn the_reference_gear_needs_no_extra_steps() {
-        let system = GearSystem::from_params(&ParamSet::nasa_glenn()).unwrap();
+        let system = GearSystem::from_params(&ParamSet::nasa_glenn().typed()).unwrap();
         let (omega, _) = highest_frequency_bound(&system);
         eprintln!("omega bound {omega} rad/s, h at 5 us: {}", omega * 5e-6);
         assert!(omega * 5e-6 < 0.5);

@@ -3,7 +3,8 @@
 
 use super::equations::DOF;
 use super::lti::ltv_modal_damping;
-use crate::config::ParamSet;
+use crate::config::choice::{Damping, FreezeTarget, FrictionModel};
+use crate::config::Params;
 use crate::error::Result;
 use crate::excitation::MeshModel;
 
@@ -35,57 +36,7 @@ pub struct Freeze {
     pub moment_arm: bool,
 }
 
-/// What drives the dynamic model (`excitation`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Excitation {
-    /// Per-pair net undulation Δh_i(t) (default).
-    Undulation,
-    /// The loaded static transmission error ε(t) (thesis "ε(t) excitation").
-    Ste,
-}
-
-/// Which dynamic model (`analysis.model`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ModelKind {
-    SixDofLtv,
-    OneDofLtv,
-    SixDofLti,
-    OneDofLti,
-}
-
-impl ModelKind {
-    /// The parameter word, e.g. `6dof-ltv`.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::SixDofLtv => "6dof-ltv",
-            ModelKind::OneDofLtv => "1dof-ltv",
-            ModelKind::SixDofLti => "6dof-lti",
-            ModelKind::OneDofLti => "1dof-lti",
-        }
-    }
-
-    /// Parse the parameter word.
-    pub fn from_name(word: &str) -> Option<Self> {
-        [
-            ModelKind::SixDofLtv,
-            ModelKind::OneDofLtv,
-            ModelKind::SixDofLti,
-            ModelKind::OneDofLti,
-        ]
-        .into_iter()
-        .find(|k| k.name() == word)
-    }
-
-    /// True for the six-degree-of-freedom models.
-    pub fn is_six_dof(self) -> bool {
-        matches!(self, ModelKind::SixDofLtv | ModelKind::SixDofLti)
-    }
-
-    /// True for the time-invariant models.
-    pub fn is_lti(self) -> bool {
-        matches!(self, ModelKind::SixDofLti | ModelKind::OneDofLti)
-    }
-}
+pub use crate::config::choice::{Excitation, ModelKind};
 
 /// Damping choice (`analysis.damping`): of the LTI models, and of the LTV
 /// models through [`ModalDamping`].
@@ -143,20 +94,18 @@ pub struct GearSystem {
 
 impl GearSystem {
     /// Build from parameters.
-    pub fn from_params(p: &ParamSet) -> Result<Self> {
+    pub fn from_params(p: &Params) -> Result<Self> {
         let mesh = MeshModel::from_params(p)?;
-        let mass_p = p.f64("inertia.pinion.mass_kg");
-        let mass_g = p.f64("inertia.gear.mass_kg");
-        let zeta_b = p.f64("bearings.damping_ratio");
-        let k = |name: &str| p.f64(name) * 1e6;
+        let (mass_p, mass_g) = (p.inertia.pinion.mass_kg, p.inertia.gear.mass_kg);
+        let zeta_b = p.bearings.damping_ratio;
         let c = |k: f64, m: f64| 2.0 * zeta_b * (k * m).sqrt();
         let (kx_p, ky_p) = (
-            k("bearings.pinion.kx_mn_per_m"),
-            k("bearings.pinion.ky_mn_per_m"),
+            p.bearings.pinion.kx_mn_per_m * 1e6,
+            p.bearings.pinion.ky_mn_per_m * 1e6,
         );
         let (kx_g, ky_g) = (
-            k("bearings.gear.kx_mn_per_m"),
-            k("bearings.gear.ky_mn_per_m"),
+            p.bearings.gear.kx_mn_per_m * 1e6,
+            p.bearings.gear.ky_mn_per_m * 1e6,
         );
         let bearings = Bearings {
             kx_p,
@@ -168,43 +117,37 @@ impl GearSystem {
             cx_g: c(kx_g, mass_g),
             cy_g: c(ky_g, mass_g),
         };
-        let frozen = p.words("analysis.freeze");
+        let frozen = &p.analysis.freeze;
         let freeze = Freeze {
-            stiffness: frozen.iter().any(|w| w == "stiffness"),
-            friction: frozen.iter().any(|w| w == "friction"),
-            moment_arm: frozen.iter().any(|w| w == "moment_arm"),
+            stiffness: frozen.contains(&FreezeTarget::Stiffness),
+            friction: frozen.contains(&FreezeTarget::Friction),
+            moment_arm: frozen.contains(&FreezeTarget::MomentArm),
         };
-        let excitation = match p.word("excitation") {
-            "ste" => Excitation::Ste,
-            _ => Excitation::Undulation,
-        };
-        let model = ModelKind::from_name(p.word("analysis.model")).unwrap_or(ModelKind::SixDofLtv);
-        let lti_damping = match p.word("analysis.damping") {
-            "modal" => LtiDamping::Modal {
-                ratio: p.f64("analysis.modal_damping_ratio"),
+        let model = p.analysis.model;
+        let lti_damping = match p.analysis.damping {
+            Damping::Modal => LtiDamping::Modal {
+                ratio: p.analysis.modal_damping_ratio,
             },
-            _ => LtiDamping::Physical,
+            Damping::Physical => LtiDamping::Physical,
         };
-        let omega = crate::gear::rpm_to_rad_per_s(p.f64("operating.speed_rpm"));
-        let torque = p.f64("operating.torque_nm");
-        let mean_friction = mean_abs_friction(&mesh, omega, torque);
+        let omega = crate::gear::rpm_to_rad_per_s(p.operating.speed_rpm);
+        let mean_friction = mean_abs_friction(&mesh, omega, p.operating.torque_nm);
         let mut system = GearSystem {
             mesh,
             mass_p,
             mass_g,
-            inertia_p: p.f64("inertia.pinion.polar_inertia_kg_m2"),
-            inertia_g: p.f64("inertia.gear.polar_inertia_kg_m2"),
+            inertia_p: p.inertia.pinion.polar_inertia_kg_m2,
+            inertia_g: p.inertia.gear.polar_inertia_kg_m2,
             bearings,
             freeze,
-            contact_loss: p.flag("analysis.contact_loss"),
-            excitation,
+            contact_loss: p.analysis.contact_loss,
+            excitation: p.excitation,
             model,
             lti_damping,
             mean_friction,
-            lti_friction: if p.word("friction.model") == "none" {
-                0.0
-            } else {
-                p.f64("friction.mu0")
+            lti_friction: match p.friction.model {
+                FrictionModel::None => 0.0,
+                _ => p.friction.mu0,
             },
             ltv_modal_damping: None,
         };

@@ -3,7 +3,8 @@
 //! Sign convention: μ < 0 in approach (u < u_P), μ > 0 in recess, so that the
 //! nominal friction power −Σ μ_i N_i v_s,i is never positive.
 
-use crate::config::ParamSet;
+use crate::config::choice;
+use crate::config::typed::FrictionParams;
 use crate::gear::GearPair;
 
 /// Regression coefficients b1..b9 of Xu's EHL friction formula (docs/model.md §5 III).
@@ -50,26 +51,23 @@ fn sign(x: f64) -> f64 {
 
 impl FrictionModel {
     /// The model chosen by the `friction.*` parameters.
-    pub fn from_params(p: &ParamSet) -> Self {
-        let viscosity_mpa_s = p.f64("friction.viscosity_mpa_s");
-        let roughness_um = p.f64("friction.roughness_um");
-        match p.word("friction.model") {
-            "none" => FrictionModel::None,
-            "benedict_kelley" => FrictionModel::BenedictKelley {
+    pub fn from_params(f: &FrictionParams) -> Self {
+        let (viscosity_mpa_s, roughness_um) = (f.viscosity_mpa_s, f.roughness_um);
+        match f.model {
+            choice::FrictionModel::None => FrictionModel::None,
+            choice::FrictionModel::BenedictKelley => FrictionModel::BenedictKelley {
                 viscosity_mpa_s,
                 roughness_um,
             },
-            "xu_ehl" => FrictionModel::XuEhl {
+            choice::FrictionModel::XuEhl => FrictionModel::XuEhl {
                 viscosity_mpa_s,
                 roughness_um,
             },
-            "smoothed_coulomb" => FrictionModel::SmoothedCoulomb {
-                mu_avg: p.f64("friction.mu0"),
-                smoothing_per_m: p.f64("friction.smoothing_per_m"),
+            choice::FrictionModel::SmoothedCoulomb => FrictionModel::SmoothedCoulomb {
+                mu_avg: f.mu0,
+                smoothing_per_m: f.smoothing_per_m,
             },
-            _ => FrictionModel::Coulomb {
-                mu0: p.f64("friction.mu0"),
-            },
+            choice::FrictionModel::Coulomb => FrictionModel::Coulomb { mu0: f.mu0 },
         }
     }
 

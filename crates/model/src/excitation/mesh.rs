@@ -5,7 +5,7 @@ use super::friction::FrictionModel;
 use super::stiffness::StiffnessSource;
 use super::tip_relief::TipRelief;
 use super::undulation::{GearSide, ToothSurface};
-use crate::config::ParamSet;
+use crate::config::Params;
 use crate::error::Result;
 use crate::gear::{GearPair, MAX_PAIRS};
 
@@ -122,22 +122,22 @@ impl MeshModel {
     }
 
     /// Build every part from the parameters.
-    pub fn from_params(p: &ParamSet) -> Result<Self> {
-        let pair = GearPair::from_params(p)?;
-        let stiffness = StiffnessSource::from_params(p, &pair)?;
+    pub fn from_params(p: &Params) -> Result<Self> {
+        let pair = GearPair::from_params(&p.gear)?;
+        let stiffness = StiffnessSource::from_params(&p.mesh.stiffness, &pair)?;
         Ok(Self::new(
             pair,
             stiffness,
-            FrictionModel::from_params(p),
-            ToothSurface::from_params(p, GearSide::Pinion, &pair)?,
-            ToothSurface::from_params(p, GearSide::Gear, &pair)?,
-            TipRelief::from_params(p),
-            p.f64("mesh.damping_ratio"),
+            FrictionModel::from_params(&p.friction),
+            ToothSurface::from_params(&p.undulation.pinion, GearSide::Pinion, &pair)?,
+            ToothSurface::from_params(&p.undulation.gear, GearSide::Gear, &pair)?,
+            TipRelief::from_params(&p.gear.tip_relief),
+            p.mesh.damping_ratio,
             (
-                p.f64("inertia.pinion.polar_inertia_kg_m2"),
-                p.f64("inertia.gear.polar_inertia_kg_m2"),
+                p.inertia.pinion.polar_inertia_kg_m2,
+                p.inertia.gear.polar_inertia_kg_m2,
             ),
-            p.f64("operating.torque_nm"),
+            p.operating.torque_nm,
         ))
     }
 

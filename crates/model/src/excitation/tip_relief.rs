@@ -1,6 +1,6 @@
 //! Linear tip relief, the same on both gears (docs/model.md §4).
 
-use crate::config::ParamSet;
+use crate::config::typed::TipReliefParams;
 use crate::gear::GearPair;
 
 /// Material removed linearly in roll angle from `start_roll_angle` to the tip,
@@ -23,10 +23,10 @@ impl TipRelief {
     }
 
     /// From the `gear.tip_relief.*` parameters.
-    pub fn from_params(p: &ParamSet) -> Self {
+    pub fn from_params(t: &TipReliefParams) -> Self {
         TipRelief {
-            start_roll_angle: p.f64("gear.tip_relief.start_roll_angle_deg").to_radians(),
-            amount: p.f64("gear.tip_relief.amount_um") * 1e-6,
+            start_roll_angle: t.start_roll_angle_deg.to_radians(),
+            amount: t.amount_um * 1e-6,
         }
     }
 

@@ -1,6 +1,7 @@
 //! External spur gear pair geometry (docs/model.md §1). SI units throughout.
 
 use super::kinematics::MAX_PAIRS;
+use crate::config::typed::{BlankParams, GearParams};
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
 
@@ -37,25 +38,25 @@ pub struct PairSpec {
 impl PairSpec {
     /// The reference "NASA Glenn" pair of docs/model.md §1.
     pub fn nasa_glenn() -> Self {
-        Self::from_params(&ParamSet::nasa_glenn())
+        Self::from_params(&ParamSet::nasa_glenn().typed().gear)
     }
 
     /// Read the `gear.*` parameters (already range-checked individually).
-    pub fn from_params(p: &ParamSet) -> Self {
-        let blank = |g: &str| GearBlank {
-            teeth: p.int(&format!("gear.{g}.teeth")) as u32,
-            outside_radius: p.f64(&format!("gear.{g}.outside_diameter_mm")) * 0.5e-3,
-            root_radius: p.f64(&format!("gear.{g}.root_diameter_mm")) * 0.5e-3,
+    pub fn from_params(g: &GearParams) -> Self {
+        let blank = |b: &BlankParams| GearBlank {
+            teeth: b.teeth,
+            outside_radius: b.outside_diameter_mm * 0.5e-3,
+            root_radius: b.root_diameter_mm * 0.5e-3,
         };
         PairSpec {
-            pinion: blank("pinion"),
-            gear: blank("gear"),
-            module: p.f64("gear.module_mm") * 1e-3,
-            pressure_angle: p.f64("gear.pressure_angle_deg").to_radians(),
-            center_distance: p.f64("gear.center_distance_mm") * 1e-3,
-            face_width: p.f64("gear.face_width_mm") * 1e-3,
-            youngs_modulus: p.f64("gear.youngs_modulus_gpa") * 1e9,
-            poisson_ratio: p.f64("gear.poisson_ratio"),
+            pinion: blank(&g.pinion),
+            gear: blank(&g.gear),
+            module: g.module_mm * 1e-3,
+            pressure_angle: g.pressure_angle_deg.to_radians(),
+            center_distance: g.center_distance_mm * 1e-3,
+            face_width: g.face_width_mm * 1e-3,
+            youngs_modulus: g.youngs_modulus_gpa * 1e9,
+            poisson_ratio: g.poisson_ratio,
         }
     }
 }
@@ -201,8 +202,8 @@ impl GearPair {
     }
 
     /// The pair described by the `gear.*` parameters.
-    pub fn from_params(p: &ParamSet) -> Result<Self> {
-        Self::new(PairSpec::from_params(p))
+    pub fn from_params(g: &GearParams) -> Result<Self> {
+        Self::new(PairSpec::from_params(g))
     }
 
     /// n = floor(σ): the pair slots are i = 0..=n.

@@ -136,9 +136,14 @@ pub fn surface_from_profile(
     ] {
         p.apply_set(&format!("undulation.{g}.{key}={value}"))?;
     }
-    let pair = crate::gear::GearPair::from_params(&p)?;
+    let typed = p.typed();
+    let pair = crate::gear::GearPair::from_params(&typed.gear)?;
     if msg.kind != "measured" {
-        return ToothSurface::from_params(&p, side, &pair);
+        let surface = match side {
+            GearSide::Pinion => &typed.undulation.pinion,
+            GearSide::Gear => &typed.undulation.gear,
+        };
+        return ToothSurface::from_params(surface, side, &pair);
     }
     let teeth = match side {
         GearSide::Pinion => pair.spec.pinion.teeth,

@@ -6,7 +6,7 @@ use super::inputs::{DriveInputs, DriveSample, InputLimits, Interpolation, Reject
 use super::order_tracking::{OrderTracker, PhaseSample};
 use super::torque_history::TorqueHistory;
 use crate::acoustics::{spl_at, SplLevels, TransferFunction};
-use crate::config::ParamSet;
+use crate::config::Params;
 use crate::dynamics::equations::{Channel, ALL_CHANNELS};
 use crate::dynamics::simulator::{
     BuildClock, BuildCounts, DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator,
@@ -152,7 +152,7 @@ pub struct Pipeline {
 
 impl Pipeline {
     /// A pipeline for the system and acoustics described by `params`.
-    pub fn new(params: &ParamSet, settings: PipelineSettings) -> Result<Self> {
+    pub fn new(params: &Params, settings: PipelineSettings) -> Result<Self> {
         let system = GearSystem::from_params(params)?;
         crate::dynamics::stability::check_max_step(
             &system,
@@ -164,7 +164,7 @@ impl Pipeline {
             tracker: OrderTracker::new(settings.revolutions, teeth),
             torque_history: TorqueHistory::default(),
             inputs: DriveInputs::new(settings.limits, settings.interpolation),
-            gamma: TransferFunction::from_params(params)?,
+            gamma: TransferFunction::from_params(&params.acoustics)?,
             system,
             settings,
             sim: SimState::default(),

@@ -12,15 +12,13 @@ use super::Session;
 use crate::compare::blocks::samples_ns;
 use crate::compare::signal::{log_time_ns, BlockCount, FieldReader, Piece, Request, Sampling};
 use crate::compare::signal::{Scaling, StreamSpec};
-use crate::compare::{unit_scale, LiveComparison};
-use crate::config::ParamSet;
+use crate::compare::{LiveComparison, G};
+use crate::config::choice::{AccelUnit, PredictedField};
+use crate::config::Params;
 use crate::error::{Error, Result};
 use crate::messages::{ros2msg_schema, HarmonicComparison, Header, Time};
 use crate::pipeline::VibrationData;
 use crate::snippet::{snippet, MAX_QUOTE_BYTES};
-
-/// The predicted channels `compare.predicted_field` may name, in [`LiveComparison`] order.
-const CHANNELS: [&str; 4] = ["accel_px", "accel_py", "accel_gx", "accel_gy"];
 
 /// Measured samples waiting for the prediction to cover them are kept up to this many
 /// (20 s at 51.2 kHz); older ones are dropped, so a prediction that stopped (stale
@@ -56,17 +54,19 @@ pub struct CompareConfig {
 impl CompareConfig {
     /// The comparison of `params`, None when `compare.measured_topic` is empty; an error
     /// naming the parameter when the field does not exist or is not numeric in the type.
-    pub fn from_params(params: &ParamSet) -> Result<Option<CompareConfig>> {
-        let topic = params.word("compare.measured_topic").to_string();
-        if topic.is_empty() {
+    pub fn from_params(params: &Params) -> Result<Option<CompareConfig>> {
+        let c = &params.compare;
+        let Some(topic) = c.measured_topic.clone() else {
             return Ok(None);
-        }
-        let type_name = params.word("compare.measured_type").to_string();
-        let field = params.word("compare.measured_field").to_string();
-        let scale = unit_scale(params.word("compare.unit")).map_err(|e| {
-            Error::invalid("compare.unit", params.word("compare.unit"), e.to_string())
-        })? / params.f64("compare.sensitivity");
-        let rate = params.f64("compare.sample_rate_hz");
+        };
+        let type_name = c.measured_type.word().to_string();
+        let field = c.measured_field.clone();
+        let unit = match c.unit {
+            AccelUnit::MetresPerSecondSquared => 1.0,
+            AccelUnit::G => G,
+        };
+        let scale = unit / c.sensitivity;
+        let rate = c.sample_rate_hz;
         let request = Request {
             spec: StreamSpec {
                 topic: topic.clone(),
@@ -87,19 +87,19 @@ impl CompareConfig {
                     format!("a numeric field of {type_name}: {e}"),
                 )
             })?;
-        let predicted = params.word("compare.predicted_field");
-        let channel = CHANNELS
-            .iter()
-            .position(|c| *c == predicted)
-            .ok_or_else(|| {
-                Error::invalid("compare.predicted_field", predicted, CHANNELS.join(" | "))
-            })?;
+        // The LiveComparison channel order: a_px, a_py, a_gx, a_gy.
+        let channel = match c.predicted_field {
+            PredictedField::AccelPx => 0,
+            PredictedField::AccelPy => 1,
+            PredictedField::AccelGx => 2,
+            PredictedField::AccelGy => 3,
+        };
         Ok(Some(CompareConfig {
             topic,
             type_name,
             reader,
             channel,
-            delay_s: params.f64("compare.delay_s"),
+            delay_s: c.delay_s,
         }))
     }
 }
@@ -137,12 +137,12 @@ pub(super) struct SessionComparison {
 
 impl SessionComparison {
     /// The comparison of `config` with the pinion and windows of `params`.
-    pub(super) fn new(config: CompareConfig, params: &ParamSet) -> Self {
+    pub(super) fn new(config: CompareConfig, params: &Params) -> Self {
         SessionComparison {
             comparison: LiveComparison::new(
-                params.int("gear.pinion.teeth") as u32,
-                params.int("node.order_revolutions") as usize,
-                params.int("analysis.harmonics") as usize,
+                params.gear.pinion.teeth,
+                params.node.order_revolutions as usize,
+                params.analysis.harmonics as usize,
                 config.channel,
                 config.delay_s,
             )
@@ -269,6 +269,7 @@ impl Session {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::ParamSet;
     use crate::messages::Shape;
 
     fn config(sets: &[&str]) -> Result<Option<CompareConfig>> {
@@ -276,7 +277,7 @@ mod tests {
         for s in sets {
             p.apply_set(s).unwrap();
         }
-        CompareConfig::from_params(&p)
+        CompareConfig::from_params(&p.typed())
     }
 
     #[test]

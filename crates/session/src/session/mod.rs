@@ -31,7 +31,7 @@ use std::collections::{BTreeMap, VecDeque};
 
 use self::compare::{CompareConfig, Measured, MeasuredStats, SessionComparison};
 pub use self::rejection::{InputRejection, Rejected};
-use crate::config::ParamSet;
+use crate::config::{choice, ParamSet, Params};
 use crate::error::{Error, Result};
 use crate::messages::{
     from_cdr_payload, HarmonicComparison, HarmonicSpl, JointState, ParameterEvent, RosMessage,
@@ -59,21 +59,22 @@ pub struct SessionSettings {
 impl SessionSettings {
     /// The settings the `node.*` parameters (and `analysis.harmonics`,
     /// `analysis.steps_per_cycle`, `analysis.max_step_us`) describe.
-    pub fn from_params(p: &ParamSet) -> Result<Self> {
-        let rate = p.f64("node.sample_rate_hz");
-        let block_s = p.f64("node.block_duration_ms") * 1e-3;
+    pub fn from_params(p: &Params) -> Result<Self> {
+        let node = &p.node;
+        let rate = node.sample_rate_hz;
+        let block_s = node.block_duration_ms * 1e-3;
         let samples = (block_s * rate).round();
         if samples < 1.0 {
             return Err(Error::invalid(
                 "node.block_duration_ms",
-                p.f64("node.block_duration_ms"),
+                node.block_duration_ms,
                 format!(
                     "at least one sample period ({:.4} ms) at node.sample_rate_hz",
                     1e3 / rate
                 ),
             ));
         }
-        let (min_torque, max_torque) = (p.f64("node.min_torque_nm"), p.f64("node.max_torque_nm"));
+        let (min_torque, max_torque) = (node.min_torque_nm, node.max_torque_nm);
         if min_torque > max_torque {
             return Err(Error::invalid(
                 "node.min_torque_nm",
@@ -85,25 +86,25 @@ impl SessionSettings {
             pipeline: PipelineSettings {
                 block_samples: samples as usize,
                 sample_rate_hz: rate,
-                steps_per_cycle: p.int("analysis.steps_per_cycle") as usize,
-                max_step_seconds: p.f64("analysis.max_step_us") * 1e-6,
-                revolutions: p.int("node.order_revolutions") as usize,
-                harmonics: p.int("analysis.harmonics") as usize,
-                input_timeout_s: p.f64("node.input_timeout_s"),
-                interpolation: match p.word("node.interpolation") {
-                    "linear" => Interpolation::Linear,
-                    _ => Interpolation::Hold,
+                steps_per_cycle: p.analysis.steps_per_cycle as usize,
+                max_step_seconds: p.analysis.max_step_us * 1e-6,
+                revolutions: node.order_revolutions as usize,
+                harmonics: p.analysis.harmonics as usize,
+                input_timeout_s: node.input_timeout_s,
+                interpolation: match node.interpolation {
+                    choice::Interpolation::Linear => Interpolation::Linear,
+                    choice::Interpolation::Hold => Interpolation::Hold,
                 },
                 limits: InputLimits {
-                    max_speed_rpm: p.f64("node.max_speed_rpm"),
+                    max_speed_rpm: node.max_speed_rpm,
                     min_torque_nm: min_torque,
                     max_torque_nm: max_torque,
                     max_reorder_s: 0.0,
                 },
             },
-            harmonics_period_s: 1.0 / p.f64("node.harmonics_rate_hz"),
-            max_stamp_skew_s: p.f64("node.max_stamp_skew_s"),
-            joint_name: p.word("node.joint_name").to_string(),
+            harmonics_period_s: 1.0 / node.harmonics_rate_hz,
+            max_stamp_skew_s: node.max_stamp_skew_s,
+            joint_name: node.joint_name.clone(),
         })
     }
 }
@@ -266,10 +267,11 @@ fn checked_abs_ns(s: f64, epoch: u64) -> Option<u64> {
 impl Session {
     /// A session for the system, acoustics and node settings of `params`.
     pub fn new(params: &ParamSet) -> Result<Self> {
-        let settings = SessionSettings::from_params(params)?;
-        let pipeline = Pipeline::new(params, settings.pipeline.clone())?;
+        let typed = params.typed();
+        let settings = SessionSettings::from_params(&typed)?;
+        let pipeline = Pipeline::new(&typed, settings.pipeline.clone())?;
         let compare =
-            CompareConfig::from_params(params)?.map(|c| SessionComparison::new(c, params));
+            CompareConfig::from_params(&typed)?.map(|c| SessionComparison::new(c, &typed));
         Ok(Session {
             params: params.clone(),
             settings,

@@ -73,7 +73,7 @@ impl Session {
                 .apply_set(&format!("{}={flow}", p.name))
                 .map_err(|e| InputRejection::new(&p.name, e.to_string()))?;
         }
-        let settings = SessionSettings::from_params(&trial)
+        let settings = SessionSettings::from_params(&trial.typed())
             .map_err(|e| InputRejection::of(&e, "parameters"))?;
         self.set_input_limits(settings.pipeline.limits);
         self.params = trial;

@@ -7,6 +7,7 @@ use std::time::Duration;
 use super::recorded_params::parameter_copies;
 use super::topics::{self, TopicNames, TopicQos};
 use super::{Emitted, Input, Output, Received};
+use crate::config::choice::Compression;
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
 use crate::messages::{
@@ -36,14 +37,15 @@ pub struct SessionRecorder {
 /// parameter set (and the live node's name) as a metadata record and an
 /// opening `/gearnoise/parameters` message ([`super::recorded_params`]).
 pub fn writer_options(params: &ParamSet, node: Option<&str>) -> Result<WriterOptions> {
-    let positive = |name: &str| Some(params.f64(name)).filter(|v| *v > 0.0);
+    let record = params.typed().record;
+    let positive = |v: f64| Some(v).filter(|v| *v > 0.0);
     let (metadata_records, opening_messages) = parameter_copies(params, node)?;
     Ok(WriterOptions {
-        compress: params.word("record.compression") == "zstd",
-        flush_interval: Duration::from_secs_f64(params.f64("record.flush_interval_s")),
+        compress: record.compression == Compression::Zstd,
+        flush_interval: Duration::from_secs_f64(record.flush_interval_s),
         split: Split {
-            max_bytes: positive("record.split_size_mb").map(|mb| (mb * 1e6) as u64),
-            max_duration: positive("record.split_duration_s").map(Duration::from_secs_f64),
+            max_bytes: positive(record.split_size_mb).map(|mb| (mb * 1e6) as u64),
+            max_duration: positive(record.split_duration_s).map(Duration::from_secs_f64),
         },
         metadata_records,
         opening_messages,

@@ -208,7 +208,7 @@ pub fn replay_timed(
 ) -> Result<ReplayReport> {
     let names = names_of(reader);
     let node = recorded_node(reader);
-    let compare = CompareConfig::from_params(params)?;
+    let compare = CompareConfig::from_params(&params.typed())?;
     let measured = measured_topic_of(reader, compare.as_ref(), node.as_deref());
     check_inputs(reader, input, measured.as_deref())?;
     let mut session = Session::new(params)?;

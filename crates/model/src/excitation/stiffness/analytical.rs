@@ -557,7 +557,7 @@ mod tests {
 
     #[test]
     fn reference_pair_breakdown() {
-        let pair = GearPair::from_params(&ParamSet::nasa_glenn()).unwrap();
+        let pair = GearPair::from_params(&ParamSet::nasa_glenn().typed().gear).unwrap();
         let model = PairModel::new(&pair, &AnalyticalOptions::default()).unwrap();
         let sigma = pair.contact_ratio;
         // Yang–Lin Hertz constant.

@@ -8,7 +8,8 @@ pub use analytical::{analytical_table, AnalyticalOptions};
 pub use simplified::SimplifiedStiffness;
 pub use table::StiffnessTable;
 
-use crate::config::ParamSet;
+use crate::config::choice::StiffnessModel;
+use crate::config::typed::StiffnessParams;
 use crate::error::{Error, Result};
 use crate::gear::GearPair;
 
@@ -23,34 +24,27 @@ pub enum StiffnessSource {
 
 impl StiffnessSource {
     /// Build the source chosen by `mesh.stiffness.model`.
-    pub fn from_params(p: &ParamSet, pair: &GearPair) -> Result<Self> {
-        match p.word("mesh.stiffness.model") {
-            "simplified" => Ok(StiffnessSource::Simplified(
-                SimplifiedStiffness::from_params(p, pair)?,
+    pub fn from_params(s: &StiffnessParams, pair: &GearPair) -> Result<Self> {
+        match s.model {
+            StiffnessModel::Simplified => Ok(StiffnessSource::Simplified(
+                SimplifiedStiffness::from_params(s, pair)?,
             )),
-            "table" => {
-                let path = p.word("mesh.stiffness.table_file");
-                if path.is_empty() {
+            StiffnessModel::Table => {
+                let Some(path) = &s.table_file else {
                     return Err(Error::invalid(
                         "mesh.stiffness.table_file",
                         "\"\"",
                         "a CSV file when mesh.stiffness.model = table",
                     ));
-                }
+                };
                 Ok(StiffnessSource::Table(StiffnessTable::from_csv_file(
-                    std::path::Path::new(path),
-                    pair,
+                    path, pair,
                 )?))
             }
-            "analytical" => Ok(StiffnessSource::Table(analytical_table(
+            StiffnessModel::Analytical => Ok(StiffnessSource::Table(analytical_table(
                 pair,
                 &AnalyticalOptions::default(),
             )?)),
-            other => Err(Error::invalid(
-                "mesh.stiffness.model",
-                other,
-                "one of simplified | table | analytical",
-            )),
         }
     }
 

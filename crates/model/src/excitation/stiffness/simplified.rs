@@ -1,6 +1,6 @@
 //! The thesis's simplified periodic stiffness variation (docs/model.md §3, source 1).
 
-use crate::config::ParamSet;
+use crate::config::typed::StiffnessParams;
 use crate::error::{Error, Result};
 use crate::gear::GearPair;
 
@@ -62,11 +62,11 @@ impl SimplifiedStiffness {
     }
 
     /// Build from the `mesh.stiffness.*` parameters.
-    pub fn from_params(p: &ParamSet, pair: &GearPair) -> Result<Self> {
+    pub fn from_params(s: &StiffnessParams, pair: &GearPair) -> Result<Self> {
         Self::new(
-            p.f64("mesh.stiffness.mean_mn_per_m") * 1e6,
-            p.f64("mesh.stiffness.double_to_single_ratio"),
-            p.f64("mesh.stiffness.ramp_width"),
+            s.mean_mn_per_m * 1e6,
+            s.double_to_single_ratio,
+            s.ramp_width,
             pair.contact_ratio,
         )
     }

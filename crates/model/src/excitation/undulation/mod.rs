@@ -52,13 +52,13 @@ pub enum Coordinate {
     Roll,
 }
 
-impl Coordinate {
-    /// From the parameter word `arc` or `roll`.
-    pub fn from_word(word: &str) -> Option<Self> {
-        match word {
-            "arc" => Some(Coordinate::Arc),
-            "roll" => Some(Coordinate::Roll),
-            _ => None,
+impl From<crate::config::choice::Coordinate> for Coordinate {
+    /// From `undulation.<side>.coordinate`.
+    fn from(c: crate::config::choice::Coordinate) -> Self {
+        use crate::config::choice::Coordinate as Word;
+        match c {
+            Word::Arc => Coordinate::Arc,
+            Word::Roll => Coordinate::Roll,
         }
     }
 }

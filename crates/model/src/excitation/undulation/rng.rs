@@ -141,20 +141,21 @@ pub enum PhaseDistribution {
     Rayleigh,
 }
 
-impl PhaseDistribution {
-    /// From the parameter word (`uniform`, `exponential`, `chi_square`,
-    /// `poisson`, `rayleigh`).
-    pub fn from_word(word: &str) -> Option<Self> {
-        Some(match word {
-            "uniform" => Self::Uniform,
-            "exponential" => Self::Exponential,
-            "chi_square" => Self::ChiSquare,
-            "poisson" => Self::Poisson,
-            "rayleigh" => Self::Rayleigh,
-            _ => return None,
-        })
+impl From<crate::config::choice::PhaseDistribution> for PhaseDistribution {
+    /// From `undulation.<side>.phase_distribution`.
+    fn from(d: crate::config::choice::PhaseDistribution) -> Self {
+        use crate::config::choice::PhaseDistribution as Word;
+        match d {
+            Word::Uniform => Self::Uniform,
+            Word::Exponential => Self::Exponential,
+            Word::ChiSquare => Self::ChiSquare,
+            Word::Poisson => Self::Poisson,
+            Word::Rayleigh => Self::Rayleigh,
+        }
     }
+}
 
+impl PhaseDistribution {
     /// The theoretical mean of the distribution, rad.
     pub fn mean(self) -> f64 {
         use std::f64::consts::PI;
