@@ -2,12 +2,14 @@
 //! levels. Shared by the ROS node, replay and the demo, so that all three give
 //! the same outputs for the same inputs.
 
+pub mod clock;
 pub mod convert;
 pub mod inputs;
 pub mod order_tracking;
 pub mod runner;
 pub mod torque_history;
 
+pub use clock::BlockClock;
 pub use inputs::{DriveInputs, DriveSample, InputLimits, Interpolation, Rejection};
 pub use order_tracking::{OrderTracker, PhaseSample};
 pub use runner::{

@@ -2,6 +2,7 @@
 //! inputs in, vibration blocks and order-tracked harmonic levels out. Model time
 //! is passed in through the input stamps; nothing here reads a clock.
 
+use super::clock::BlockClock;
 use super::inputs::{DriveInputs, DriveSample, InputLimits, Interpolation, Rejection};
 use super::order_tracking::{OrderTracker, PhaseSample};
 use super::torque_history::TorqueHistory;
@@ -136,11 +137,8 @@ pub struct Pipeline {
     settings: PipelineSettings,
     gamma: TransferFunction,
     sim: SimState,
-    started: bool,
-    /// Model time of the first block and the number of blocks since, so block
-    /// start times do not drift by accumulated rounding.
-    origin: f64,
-    blocks: u64,
+    /// The block grid (from the first accepted drive input), integer ns.
+    clock: BlockClock,
     inputs: DriveInputs,
     tracker: OrderTracker<8>,
     /// The torque over the tracker's samples (for the reports' mean).
@@ -161,6 +159,7 @@ impl Pipeline {
         )?;
         let teeth = system.mesh.pair.spec.pinion.teeth;
         Ok(Pipeline {
+            clock: BlockClock::new(settings.block_samples, settings.sample_rate_hz),
             tracker: OrderTracker::new(settings.revolutions, teeth),
             torque_history: TorqueHistory::default(),
             inputs: DriveInputs::new(settings.limits, settings.interpolation),
@@ -168,9 +167,6 @@ impl Pipeline {
             system,
             settings,
             sim: SimState::default(),
-            started: false,
-            origin: 0.0,
-            blocks: 0,
             pending: Vec::new(),
             cache: PropagatorCache::default(),
         })
@@ -199,7 +195,12 @@ impl Pipeline {
 
     /// Duration of one block, s.
     pub fn block_seconds(&self) -> f64 {
-        self.settings.block_samples as f64 / self.settings.sample_rate_hz
+        self.clock.block_seconds()
+    }
+
+    /// The block grid: block times in integer ns since the inputs' epoch.
+    pub fn clock(&self) -> &BlockClock {
+        &self.clock
     }
 
     /// Replace the accepted input ranges (takes effect for the next sample offered).
@@ -218,10 +219,9 @@ impl Pipeline {
     pub fn push_drive(&mut self, sample: DriveSample) -> std::result::Result<(), Rejection> {
         let r = self.inputs.push(sample);
         match &r {
-            Ok(()) if !self.started => {
-                self.sim.time = sample.time;
-                self.origin = sample.time;
-                self.started = true;
+            Ok(()) if !self.clock.started() => {
+                self.clock.start(sample.time);
+                self.sim.time = self.clock.boundary_s(0);
             }
             _ => {}
         }
@@ -252,8 +252,7 @@ impl Pipeline {
         if blocks == 0 {
             return self.sim.time;
         }
-        let dt = 1.0 / self.settings.sample_rate_hz;
-        self.origin + (self.blocks + blocks) as f64 * self.settings.block_samples as f64 * dt
+        self.clock.boundary_s(blocks)
     }
 
     /// Age of the drive input in force at model time t, s (∞ without one).
@@ -283,7 +282,7 @@ impl Pipeline {
         }
         let last_start = self.time_after_blocks(blocks - 1);
         let end = self.time_after_blocks(blocks);
-        self.blocks += blocks;
+        self.clock.advance(blocks);
         self.go_stale(end);
         self.input_age_at(last_start)
     }
@@ -302,7 +301,7 @@ impl Pipeline {
         let n = self.settings.block_samples;
         let dt = 1.0 / self.settings.sample_rate_hz;
         let t1 = self.time_after_blocks(1);
-        self.blocks += 1;
+        self.clock.advance(1);
         // The block is stale when the input in force at its start is: after
         // a gap, an input arriving inside a block takes over from the next.
         let age = self.input_age_at(t0);

@@ -254,14 +254,7 @@ fn rel_s(ns: u64, epoch: u64) -> f64 {
 
 /// s since `epoch` → ns (saturating at 0 and at `u64::MAX`).
 fn abs_ns(s: f64, epoch: u64) -> u64 {
-    checked_abs_ns(s, epoch).unwrap_or(u64::MAX)
-}
-
-/// s since `epoch` → ns (saturating at 0); None past the end of the u64 ns
-/// clock (year 2554): a block ending there never comes due, so a bag logged
-/// up to `u64::MAX` ns cannot make the block loop run forever.
-fn checked_abs_ns(s: f64, epoch: u64) -> Option<u64> {
-    u64::try_from((epoch as i128 + (s * 1e9).round() as i128).max(0)).ok()
+    u64::try_from((epoch as i128 + (s * 1e9).round() as i128).max(0)).unwrap_or(u64::MAX)
 }
 
 impl Session {
@@ -312,7 +305,7 @@ impl Session {
     /// End of the next block, node-clock ns (None before the first accepted drive input).
     pub fn next_due_ns(&self) -> Option<u64> {
         let epoch = self.epoch_ns.filter(|_| self.started)?;
-        checked_abs_ns(self.pipeline.time() + self.pipeline.block_seconds(), epoch)
+        self.grid_ns(1, epoch)
     }
 
     /// Compute every block whose end is ≤ `now_ns`, passing each output to `sink`
@@ -345,13 +338,14 @@ impl Session {
         }
     }
 
-    /// End of the j-th block from now (j ≥ 1), ns: what [`Self::next_due_ns`]
-    /// will say before it (None past the end of the clock).
-    fn block_end_ns(&self, j: u64, epoch: u64) -> Option<u64> {
-        checked_abs_ns(
-            self.pipeline.time_after_blocks(j - 1) + self.pipeline.block_seconds(),
-            epoch,
-        )
+    /// The j-th block boundary from now, node-clock ns (0: the next block's start,
+    /// j ≥ 1: the end of the j-th block from now): the pipeline's block grid
+    /// ([`crate::pipeline::BlockClock`]) from the epoch, in integers (None past the
+    /// end of the u64 clock, year 2554: a block ending there never comes due, so
+    /// a bag logged up to `u64::MAX` ns cannot make the block loop run forever).
+    fn grid_ns(&self, j: u64, epoch: u64) -> Option<u64> {
+        let rel = self.pipeline.clock().boundary_ns(j)?;
+        u64::try_from((epoch as i128 + rel as i128).max(0)).ok()
     }
 
     /// Every (stale) block ending at or before `limit_ns`, the next one's end
@@ -361,7 +355,7 @@ impl Session {
         // The last block ending by the limit: double, then bisect.
         const MAX_BLOCKS: u64 = 1 << 62;
         let mut hi = 1;
-        let ends_by = |j| self.block_end_ns(j, epoch).is_some_and(|e| e <= limit_ns);
+        let ends_by = |j| self.grid_ns(j, epoch).is_some_and(|e| e <= limit_ns);
         while hi < MAX_BLOCKS && ends_by(2 * hi) {
             hi *= 2;
         }
@@ -374,7 +368,7 @@ impl Session {
                 hi = mid;
             }
         }
-        let last_end = self.block_end_ns(lo, epoch).unwrap_or(limit_ns);
+        let last_end = self.grid_ns(lo, epoch).unwrap_or(limit_ns);
         self.health.stale_blocks += lo;
         self.health.stale = true;
         self.health.input_age_s = self.pipeline.skip_stale_blocks(lo);
@@ -404,13 +398,14 @@ impl Session {
         h.model_time_ns = self
             .epoch_ns
             .filter(|_| self.started)
-            .map(|e| abs_ns(self.pipeline.time(), e));
+            .and_then(|e| self.grid_ns(0, e));
         h.measured = self.compare.as_ref().map(|c| c.stats().clone());
         h
     }
 
     fn step(&mut self, end_ns: u64, sink: &mut impl FnMut(Emitted)) {
         let epoch = self.epoch_ns.expect("started sessions have an epoch");
+        let start_ns = self.grid_ns(0, epoch).unwrap_or(u64::MAX);
         match self.pipeline.step_block() {
             BlockOutcome::Block(b) => {
                 if let Some(c) = self.compare.as_mut() {
@@ -421,7 +416,7 @@ impl Session {
                 self.health.input_age_s =
                     self.input_age(rel_s(end_ns, epoch) - self.pipeline.block_seconds());
                 let mut msg = vibration_block(&b);
-                msg.header.stamp = Time::from_nanos(abs_ns(b.start_time, epoch) as i64);
+                msg.header.stamp = Time::from_nanos(start_ns as i64);
                 sink(Emitted {
                     at_ns: end_ns,
                     output: Output::Vibration(msg),
