@@ -8,7 +8,7 @@ use std::process::Command;
 
 /// The workspace's crates from the ground up (docs/architecture.md): a crate
 /// may depend only on crates of a lower layer. `core` is floor 1.
-const LAYERS: [(&str, u32); 8] = [
+const LAYERS: [(&str, u32); 9] = [
     ("gearnoise-core", 1),
     ("gearnoise-model", 2),
     ("gearnoise-recording", 2),
@@ -16,7 +16,8 @@ const LAYERS: [(&str, u32); 8] = [
     ("gearnoise-session", 3),
     ("gearnoise-tables", 4),
     ("gearnoise-fixtures", 4),
-    ("gearnoise", 5),
+    ("gearnoise-commands", 5),
+    ("gearnoise", 6),
 ];
 
 fn root() -> PathBuf {
@@ -180,7 +181,7 @@ fn resolved(package: &str) -> Vec<String> {
 #[test]
 fn the_lower_layers_build_without_dds_charts_or_cli() {
     let heavy = ["ros2-client", "rustdds", "plotters", "clap", "signal-hook"];
-    let cases: [(&str, &[&str]); 7] = [
+    let cases: [(&str, &[&str]); 8] = [
         ("gearnoise-core", &["mcap", "nalgebra"]),
         (
             "gearnoise-model",
@@ -194,6 +195,7 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
         ("gearnoise-session", &["gearnoise-fixtures"]),
         ("gearnoise-fixtures", &[]),
         ("gearnoise-tables", &["gearnoise-fixtures"]),
+        ("gearnoise-commands", &["gearnoise-fixtures"]),
     ];
     for (package, also_absent) in cases {
         let tree = resolved(package);

@@ -6,12 +6,12 @@ use clap::{Args, ValueEnum};
 
 use super::ConfigArgs;
 use crate::analysis::{
-    analyze, level_differences, AnalysisReport, HarmonicRow, NO_EXCITATION_FLOOR_MPS2,
+    level_differences, AnalysisReport, HarmonicRow, NO_EXCITATION_FLOOR_MPS2,
     NO_EXCITATION_RELATIVE_FLOOR_DB,
 };
-use crate::config::ParamSet;
 use crate::dynamics::Method;
 use crate::tables::{analysis_table, write_parquet, Provenance};
+use gearnoise_commands::analyze as commands;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum MethodArg {
@@ -47,56 +47,32 @@ pub struct AnalyzeArgs {
     parquet: Option<PathBuf>,
 }
 
-fn reference_params(params: &ParamSet, reference: Reference) -> crate::Result<ParamSet> {
-    let mut p = params.clone();
-    match reference {
-        Reference::Smooth => {
-            p.apply_set("undulation.pinion.kind=smooth")?;
-            p.apply_set("undulation.gear.kind=smooth")?;
-        }
-        Reference::Lti => {
-            let lti = if p.word("analysis.model").starts_with("6dof") {
-                "6dof-lti"
-            } else {
-                "1dof-lti"
-            };
-            p.apply_set(&format!("analysis.model={lti}"))?;
-        }
-    }
-    Ok(p)
-}
-
 pub fn run(args: &AnalyzeArgs) -> crate::Result<()> {
     let params = args.config.load()?;
     let method = match args.method {
         MethodArg::Shooting => Method::Shooting,
         MethodArg::Transient => Method::Transient,
     };
-    let report = analyze(&params, method)?;
-    let reference = match args.relative_to {
-        Some(r) => Some(analyze(&reference_params(&params, r)?, method)?),
-        None => None,
-    };
+    let relative_to = args.relative_to.map(|r| match r {
+        Reference::Smooth => commands::Reference::Smooth,
+        Reference::Lti => commands::Reference::Lti,
+    });
+    let analysis = commands::run(&params, method, relative_to)?;
+    let report = &analysis.report;
     if let Some(path) = &args.parquet {
-        let table = analysis_table(&report, &params, &Provenance::of_command("analyze"))?;
+        let table = analysis_table(report, &params, &Provenance::of_command("analyze"))?;
         write_parquet("--parquet", path, &table)?;
         // stdout stays the table or the JSON document.
         eprintln!("wrote {}", path.display());
     }
     if args.json {
-        let mut value = serde_json::to_value(&report).expect("report serialises");
-        if let (Some(r), Some(kind)) = (&reference, args.relative_to) {
-            value["relative_to"] = serde_json::json!({
-                "reference": format!("{kind:?}").to_lowercase(),
-                "harmonics": r.harmonics,
-                "no_excitation_floor_mps2": NO_EXCITATION_FLOOR_MPS2,
-                "no_excitation_relative_floor_db": NO_EXCITATION_RELATIVE_FLOOR_DB,
-                "delta_db": level_differences(&report, r),
-            });
-        }
+        let value = analysis.to_json();
         println!("{}", serde_json::to_string_pretty(&value).expect("json"));
     } else {
-        print!("{}", table(&report, reference.as_ref()));
+        print!(
+            "{}",
+            table(report, analysis.reference.as_ref().map(|(_, r)| r))
+        );
     }
     Ok(())
 }

@@ -1,19 +1,15 @@
 //! `gearnoise compare`: a recorded run's measured accelerometer stream
 //! against the prediction, per mesh harmonic and operating segment.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 
 use super::RecordedConfigArgs;
-use crate::compare::{
-    self, check_option, unit_scale, CompareError, CompareOptions, OrderSettings, Request, Sampling,
-    Scaling, SegmentBins, StreamSpec, MAX_DELAY_RANGE_S, SAMPLE_RATE_RANGE_HZ, SENSITIVITY_RANGE,
-    SPEED_BIN_RANGE_RPM, SPEED_VARIATION_RANGE, TACHO_PULSES_RANGE, TORQUE_BIN_RANGE_NM,
-};
+use crate::compare;
 use crate::plots::compare::write_plots;
-use crate::session::recorded_params::RecordSource;
-use crate::tables::{check_destination, comparison_table, write_parquet, Provenance};
+use crate::tables::{check_destination, write_parquet};
+use gearnoise_commands::compare::{self as commands, Settings};
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -31,10 +27,10 @@ pub struct CompareArgs {
     /// parameters recorded in the bag, then --config/--set); FIELD is the
     /// VibrationBlock array (default accel_px). `--replay BAG` with no other
     /// input reads BAG as the input, not as FIELD.
-    #[arg(long, value_name = "FIELD", num_args = 0..=1, default_missing_value = "accel_px")]
+    #[arg(long, value_name = "FIELD", num_args = 0..=1, default_missing_value = commands::DEFAULT_REPLAY_FIELD)]
     replay: Option<String>,
     /// Unit of the measured values: m/s2 or g.
-    #[arg(long, default_value = "m/s2")]
+    #[arg(long, default_value = commands::DEFAULT_UNIT)]
     unit: String,
     /// Sensitivity of the measured values: recorded units per --unit (e.g. 0.1 for 100 mV/g).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
@@ -55,28 +51,28 @@ pub struct CompareArgs {
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     tacho_sample_rate: Option<f64>,
     /// Unit of the speed: rpm, rad/s or hz.
-    #[arg(long, default_value = "rpm")]
+    #[arg(long, default_value = commands::DEFAULT_SPEED_UNIT)]
     speed_unit: String,
     /// Pinion torque (N·m), TOPIC:FIELD (default: the ShaftState's torque_nm; `none` for speed bins only).
     #[arg(long, value_name = "TOPIC:FIELD")]
     torque: Option<String>,
     /// Mesh harmonics compared.
-    #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = commands::DEFAULT_HARMONICS, allow_negative_numbers = true)]
     harmonics: i64,
     /// Pinion revolutions per order-tracking window.
-    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = commands::DEFAULT_REVOLUTIONS, allow_negative_numbers = true)]
     revolutions: i64,
     /// Largest (max − min)/mean of the speed within a window; unsteadier windows are skipped.
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = commands::DEFAULT_MAX_SPEED_VARIATION, allow_negative_numbers = true)]
     max_speed_variation: f64,
     /// Largest delay searched between the streams, ±s (0: no alignment).
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = commands::DEFAULT_MAX_DELAY_S, allow_negative_numbers = true)]
     max_delay: f64,
     /// Speed bin width of the segments, rpm.
-    #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = commands::DEFAULT_SPEED_BIN_RPM, allow_negative_numbers = true)]
     speed_bin: f64,
     /// Torque bin width of the segments, N·m.
-    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = commands::DEFAULT_TORQUE_BIN_NM, allow_negative_numbers = true)]
     torque_bin: f64,
     /// Print the report as JSON (docs/compare-json.md).
     #[arg(long)]
@@ -93,153 +89,67 @@ pub struct CompareArgs {
     plots: Option<PathBuf>,
 }
 
-/// A count in [1, `max`] (the bounds of the node's `analysis.harmonics` and
-/// `node.order_revolutions`).
-fn count(name: &str, v: i64, max: i64) -> Result<usize, CompareError> {
-    if (1..=max).contains(&v) {
-        Ok(v as usize)
-    } else {
-        Err(CompareError::Option(format!(
-            "{name} {v}: accepted an integer in [1, {max}]"
-        )))
-    }
-}
-
-fn request(text: &str, scale: f64, sample_rate_hz: Option<f64>) -> Result<Request, CompareError> {
-    Ok(Request {
-        spec: StreamSpec::parse(text)?,
-        scaling: Scaling { scale },
-        sampling: Sampling { sample_rate_hz },
-    })
-}
-
-/// The bag and the replayed field: `--replay` followed by the bag and no
-/// other input takes the bag as the input (the field is then accel_px).
-fn resolve(args: &CompareArgs) -> crate::Result<(PathBuf, Option<String>)> {
-    match (&args.input, &args.replay) {
-        (Some(input), replay) => Ok((input.clone(), replay.clone())),
-        (None, Some(bag)) => Ok((PathBuf::from(bag), Some(DEFAULT_REPLAY_FIELD.into()))),
-        (None, None) => Err(crate::Error::Unsupported(
-            "compare: the recorded run is missing: accepted `gearnoise compare BAG --measured TOPIC:FIELD`".into(),
-        )),
-    }
-}
-
-/// The replayed field when `--replay` names none.
-const DEFAULT_REPLAY_FIELD: &str = "accel_px";
-
-/// The options, and with `--replay` which copy of the bag's recorded parameters
-/// was used (None: the preset).
-fn options(
-    args: &CompareArgs,
-    input: &Path,
-    replay: Option<&str>,
-) -> crate::Result<(CompareOptions, Option<RecordSource>)> {
-    let bag = replay.is_some().then_some(input);
-    let (params, recorded) = args.config.load_for(bag)?;
-    let shaft = || -> Result<String, CompareError> {
-        compare::topic_of_type(input, compare::SHAFT_STATE_TYPE)?.ok_or_else(|| {
-            CompareError::Speed(format!(
-                "{} has no {} topic; name the speed with --speed TOPIC:FIELD",
-                input.display(),
-                compare::SHAFT_STATE_TYPE
-            ))
-        })
-    };
-    let speed = match &args.speed {
-        Some(s) => s.clone(),
-        None => format!("{}:speed_rpm", shaft()?),
-    };
-    let torque = match args.torque.as_deref() {
-        Some("none") => None,
-        Some(t) => Some(t.to_owned()),
-        None => compare::topic_of_type(input, compare::SHAFT_STATE_TYPE)?
-            .map(|t| format!("{t}:torque_nm")),
-    };
-    for (name, rate) in [
-        ("--sample-rate", args.sample_rate),
-        ("--predicted-sample-rate", args.predicted_sample_rate),
-        ("--tacho-sample-rate", args.tacho_sample_rate),
-    ] {
-        if let Some(r) = rate {
-            check_option(name, r, SAMPLE_RATE_RANGE_HZ, "Hz")?;
+impl CompareArgs {
+    /// The settings as the library takes them.
+    fn settings(&self, replay: Option<String>) -> Settings {
+        Settings {
+            measured: self.measured.clone(),
+            predicted: self.predicted.clone(),
+            replay,
+            unit: self.unit.clone(),
+            sensitivity: self.sensitivity,
+            sample_rate: self.sample_rate,
+            predicted_sample_rate: self.predicted_sample_rate,
+            speed: self.speed.clone(),
+            tacho_pulses: self.tacho_pulses,
+            tacho_sample_rate: self.tacho_sample_rate,
+            speed_unit: self.speed_unit.clone(),
+            torque: self.torque.clone(),
+            harmonics: self.harmonics,
+            revolutions: self.revolutions,
+            max_speed_variation: self.max_speed_variation,
+            max_delay: self.max_delay,
+            speed_bin: self.speed_bin,
+            torque_bin: self.torque_bin,
         }
     }
-    let scale = unit_scale(&args.unit)?
-        / check_option("--sensitivity", args.sensitivity, SENSITIVITY_RANGE, "")?;
-    let order = OrderSettings {
-        teeth: params.int("gear.pinion.teeth") as u32,
-        revolutions: count("--revolutions", args.revolutions, 1000)?,
-        harmonics: count("--harmonics", args.harmonics, 200)?,
-        max_speed_variation: check_option(
-            "--max-speed-variation",
-            args.max_speed_variation,
-            SPEED_VARIATION_RANGE,
-            "",
-        )?,
-    };
-    let options = CompareOptions {
-        measured: request(&args.measured, scale, args.sample_rate)?,
-        predicted: match replay {
-            Some(field) => request(&format!("/replay:{field}"), 1.0, None)?,
-            None => request(
-                args.predicted
-                    .as_deref()
-                    .unwrap_or(compare::DEFAULT_PREDICTED),
-                1.0,
-                args.predicted_sample_rate,
-            )?,
-        },
-        speed: request(
-            &speed,
-            unit_scale(&args.speed_unit)?,
-            args.tacho_sample_rate,
-        )?,
-        tacho_pulses_per_rev: args
-            .tacho_pulses
-            .map(|n| check_option("--tacho-pulses", n, TACHO_PULSES_RANGE, ""))
-            .transpose()?,
-        torque: torque.map(|t| request(&t, 1.0, None)).transpose()?,
-        order,
-        bins: SegmentBins {
-            speed_rpm: check_option("--speed-bin", args.speed_bin, SPEED_BIN_RANGE_RPM, "rpm")?,
-            torque_nm: check_option("--torque-bin", args.torque_bin, TORQUE_BIN_RANGE_NM, "N·m")?,
-        },
-        max_delay_s: check_option(
-            "--max-delay",
-            args.max_delay,
-            MAX_DELAY_RANGE_S,
-            "s (0: no alignment)",
-        )?,
-        replay: replay.is_some().then_some(compare::Replay {
-            params,
-            predict: crate::session::replayed::replayed_stream,
-        }),
-    };
-    Ok((options, recorded))
+}
+
+/// The bag and the settings of `args`.
+fn resolve(args: &CompareArgs) -> crate::Result<(PathBuf, Settings)> {
+    let (input, replay) = commands::resolve(args.input.as_deref(), args.replay.as_deref())?;
+    Ok((input, args.settings(replay)))
 }
 
 /// The report of the comparison `args` ask for (also `gearnoise report BAG -- ARGS`).
 pub(super) fn report_of(args: &CompareArgs) -> crate::Result<compare::CompareReport> {
-    let (input, replay) = resolve(args)?;
-    Ok(compare::compare(
-        &input,
-        &options(args, &input, replay.as_deref())?.0,
-    )?)
+    let (input, settings) = resolve(args)?;
+    let (options, _) =
+        super::warned(|w| commands::options(&settings, &args.config.sources(), &input, w))?;
+    Ok(compare::compare(&input, &options)?)
 }
 
 pub fn run(args: &CompareArgs) -> crate::Result<()> {
-    let (input, replay) = resolve(args)?;
-    let (options, recorded) = options(args, &input, replay.as_deref())?;
-    if let Some(path) = &args.parquet {
-        check_destination("--parquet", path)?;
-    }
-    // The warnings come first, also when the comparison then fails.
+    let (input, settings) = resolve(args)?;
+    let sources = args.config.sources();
     let mut warnings = Vec::new();
+    let options = commands::options(&settings, &sources, &input, &mut warnings);
+    let checked = options.and_then(|(options, recorded)| {
+        if let Some(path) = &args.parquet {
+            check_destination("--parquet", path)?;
+        }
+        Ok((options, recorded))
+    });
+    let (options, recorded) = match checked {
+        Ok(o) => o,
+        Err(e) => {
+            print_warnings(&warnings);
+            return Err(e);
+        }
+    };
+    // The warnings come first, also when the comparison then fails.
     let result = compare::compare_warned(&input, &options, &mut warnings);
-    for w in &warnings {
-        eprintln!("gearnoise: warning: {w}");
-    }
+    print_warnings(&warnings);
     let report = result?;
     // With --json stdout stays pure JSON: the notes go to stderr.
     let note = |line: String| {
@@ -249,11 +159,8 @@ pub fn run(args: &CompareArgs) -> crate::Result<()> {
             println!("{line}");
         }
     };
-    if replay.is_some() {
-        note(format!(
-            "parameters: {}",
-            super::replay::parameter_sources(&args.config, recorded)
-        ));
+    if settings.replay.is_some() {
+        note(format!("parameters: {}", sources.describe(recorded)));
     }
     let mut written = Vec::new();
     if let Some(path) = &args.csv {
@@ -264,20 +171,24 @@ pub fn run(args: &CompareArgs) -> crate::Result<()> {
     if let Some(dir) = &args.plots {
         written.extend(write_plots(&report, dir)?);
     }
-    if let Some(path) = &args.parquet {
-        // The parameters the prediction ran on: the replay's, else the configuration.
-        let params = match &options.replay {
-            Some(r) => r.params.clone(),
-            None => args.config.load_for(None)?.0,
-        };
-        let provenance = Provenance::of_bag("compare", &input)?;
-        write_parquet(
-            "--parquet",
-            path,
-            &comparison_table(&report, &params, &provenance)?,
-        )?;
-        written.push(path.clone());
-    }
+    let report = match &args.parquet {
+        Some(path) => {
+            // The parameters the prediction ran on: the replay's, else the configuration.
+            let params = match options.replay {
+                Some(r) => r.params,
+                None => args.config.load_for(None)?.0,
+            };
+            let comparison = commands::Comparison {
+                report,
+                params,
+                recorded,
+            };
+            write_parquet("--parquet", path, &commands::table(&comparison, &input)?)?;
+            written.push(path.clone());
+            comparison.report
+        }
+        None => report,
+    };
     if args.json {
         println!(
             "{}",
@@ -290,4 +201,10 @@ pub fn run(args: &CompareArgs) -> crate::Result<()> {
         note(format!("wrote {}", path.display()));
     }
     Ok(())
+}
+
+fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("gearnoise: warning: {w}");
+    }
 }

@@ -23,8 +23,9 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::config::ParamSet;
 use crate::recording::BagReader;
-use crate::session::recorded_params::{apply_recorded, check_recorded_files, RecordSource};
+use crate::session::recorded_params::RecordSource;
 use crate::session::replay::open_for_replay;
+use gearnoise_commands::{RecordedSources, Sources};
 
 /// Exit code for bad input (configuration, files, usage).
 pub const EXIT_BAD_INPUT: u8 = 2;
@@ -96,6 +97,15 @@ pub struct ConfigArgs {
 }
 
 impl ConfigArgs {
+    /// The sources as the library takes them.
+    pub fn sources(&self) -> Sources {
+        Sources {
+            preset: self.preset.clone(),
+            config: self.config.clone(),
+            set: self.set.clone(),
+        }
+    }
+
     /// The preset, overlaid by the config files, then by every `--set`.
     pub fn load(&self) -> crate::Result<ParamSet> {
         Ok(self.load_over_recording(None)?.0)
@@ -113,22 +123,18 @@ impl ConfigArgs {
 
     /// [`Self::load_over_recording`] of a bag already open (`path` names it).
     pub fn load_over(&self, bag: Option<(&BagReader, &Path)>) -> crate::Result<(ParamSet, bool)> {
-        let mut params = ParamSet::preset(&self.preset)?;
-        let recorded = match bag {
-            Some((reader, path)) => apply_recorded(&mut params, reader, path)?,
-            None => false,
-        };
-        for file in &self.config {
-            params.apply_file(file)?;
-        }
-        for assignment in &self.set {
-            params.apply_set(assignment)?;
-        }
-        for warning in crate::analysis::inapplicable_parameters(&params) {
-            eprintln!("gearnoise: warning: {warning}");
-        }
-        Ok((params, recorded))
+        warned(|w| self.sources().load_over(bag, w))
     }
+}
+
+/// Runs `f`, printing the warnings it collects to stderr (also when it fails).
+pub(crate) fn warned<T>(f: impl FnOnce(&mut Vec<String>) -> crate::Result<T>) -> crate::Result<T> {
+    let mut warnings = Vec::new();
+    let result = f(&mut warnings);
+    for warning in warnings {
+        eprintln!("gearnoise: warning: {warning}");
+    }
+    result
 }
 
 /// Parameter sources of a command that runs the model on a recorded bag: by
@@ -149,12 +155,18 @@ pub struct RecordedConfigArgs {
 }
 
 impl RecordedConfigArgs {
+    /// The sources as the library takes them.
+    pub fn sources(&self) -> RecordedSources {
+        RecordedSources {
+            sources: self.config.sources(),
+            no_recorded_parameters: self.no_recorded_parameters,
+            allow_recorded_files: self.allow_recorded_files,
+        }
+    }
+
     /// [`ConfigArgs::load_over_recording`] of `bag`, unless told to ignore it.
     pub fn load_for(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, Option<RecordSource>)> {
-        match bag.filter(|_| !self.no_recorded_parameters) {
-            Some(bag) => self.load_for_open(&open_for_replay(bag)?, bag),
-            None => Ok((self.config.load_over(None)?.0, None)),
-        }
+        warned(|w| self.sources().load_for(bag, w))
     }
 
     /// [`Self::load_for`] of a bag already open (`path` names it).
@@ -163,18 +175,7 @@ impl RecordedConfigArgs {
         reader: &BagReader,
         path: &Path,
     ) -> crate::Result<(ParamSet, Option<RecordSource>)> {
-        let bag = Some((reader, path)).filter(|_| !self.no_recorded_parameters);
-        let (params, recorded) = self.config.load_over(bag)?;
-        if bag.is_some() {
-            check_recorded_files(&params, reader, path, self.allow_recorded_files)?;
-        }
-        // Which copy of the record was applied (the MCAP record or custom_data).
-        let source = recorded
-            .then(|| crate::session::recorded_params::recorded_record(reader))
-            .transpose()?
-            .flatten()
-            .map(|(_, source)| source);
-        Ok((params, source))
+        warned(|w| self.sources().load_for_open(reader, path, w))
     }
 }
 

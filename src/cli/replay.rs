@@ -1,16 +1,14 @@
 //! `gearnoise replay`, `recover` and `reindex`: offline work on recorded bags.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use clap::Args;
 
 use super::progress::Progress;
 use super::RecordedConfigArgs;
 use crate::recording::{recover, reindex, Damage};
-use crate::session::replay::{open_for_replay, replay_timed};
-use crate::session::Output;
-use crate::tables::{check_destination, replay_table, write_parquet, Provenance};
+use crate::tables::{check_destination, write_parquet};
+use gearnoise_commands::replay as commands;
 
 #[derive(Debug, Args)]
 pub struct ReplayArgs {
@@ -28,60 +26,42 @@ pub struct ReplayArgs {
 }
 
 pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
-    let start = Instant::now();
-    let reader = open_for_replay(&args.input)?;
-    let (params, recorded) = args.config.load_for_open(&reader, &args.input)?;
-    if let Some(path) = &args.parquet {
-        check_destination("--parquet", path)?;
-    }
     let mut progress = None::<Progress>;
-    let mut reports = Vec::new();
-    let report = replay_timed(
-        &reader,
-        &args.input,
-        Some(&args.out),
-        &params,
-        None,
-        |e| {
-            if let (Some(_), Output::Harmonics(h)) = (&args.parquet, &e.output) {
-                reports.push(h.clone());
-            }
-        },
-        |done, total| {
-            progress
-                .get_or_insert_with(|| Progress::new(total as usize, "messages"))
-                .update(done as usize)
-        },
-    )?;
+    let run = super::warned(|w| {
+        commands::run(
+            &args.input,
+            Some(&args.out),
+            &args.config.sources(),
+            args.parquet.is_some(),
+            w,
+            || match &args.parquet {
+                Some(path) => check_destination("--parquet", path),
+                None => Ok(()),
+            },
+            |done, total| {
+                progress
+                    .get_or_insert_with(|| Progress::new(total as usize, "messages"))
+                    .update(done as usize)
+            },
+        )
+    })?;
     if let Some(p) = progress {
         p.finish();
     }
-    let wall = start.elapsed().as_secs_f64();
-    let inputs: u64 = report.inputs.values().sum();
+    let report = &run.report;
     println!(
-        "replayed {inputs} input messages over {:.2} s of recording in {wall:.2} s ({:.0}× real time): \
+        "replayed {} input messages over {:.2} s of recording in {:.2} s ({:.0}× real time): \
          {} vibration blocks, {} harmonic reports",
+        run.inputs(),
         report.seconds,
-        report.seconds / wall.max(1e-9),
+        run.wall_s,
+        report.seconds / run.wall_s.max(1e-9),
         report.blocks,
         report.harmonics
     );
-    println!("parameters: {}", parameter_sources(&args.config, recorded));
-    let wanted = params.word("compare.measured_topic");
-    match (&report.measured_topic, wanted.is_empty()) {
-        (Some(topic), _) => println!(
-            "live comparison: {} comparisons of {topic}",
-            report.comparisons
-        ),
-        (None, false) => println!(
-            "live comparison: no topic {wanted} of type {} in the bag, nothing compared \
-             (--set compare.measured_topic=NAME names the recorded one)",
-            params.word("compare.measured_type")
-        ),
-        (None, true) => {}
-    }
-    for (field, n) in &report.rejected {
-        println!("rejected {field}: {n}");
+    println!("parameters: {}", run.parameters);
+    for line in commands::notes(&run) {
+        println!("{line}");
     }
     if let Some(bag) = &report.bag {
         println!(
@@ -90,13 +70,8 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
             bag.metadata.message_count
         );
     }
-    if let Some(path) = &args.parquet {
-        let provenance = Provenance::of_open_bag("replay", &args.input, &reader);
-        write_parquet(
-            "--parquet",
-            path,
-            &replay_table(&reports, &params, &provenance)?,
-        )?;
+    if let (Some(path), Some(table)) = (&args.parquet, &run.table) {
+        write_parquet("--parquet", path, table)?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -108,23 +83,7 @@ pub(super) fn parameter_sources(
     config: &RecordedConfigArgs,
     recorded: Option<crate::session::recorded_params::RecordSource>,
 ) -> String {
-    let mut parts = vec![match (recorded, config.no_recorded_parameters) {
-        (Some(source), _) => format!("as recorded in the bag, from {}", source.describe()),
-        (None, true) => format!(
-            "--preset {} (the recorded ones ignored)",
-            config.config.preset
-        ),
-        (None, false) => format!("--preset {} (the bag holds none)", config.config.preset),
-    }];
-    parts.extend(
-        config
-            .config
-            .config
-            .iter()
-            .map(|f| format!("--config {}", f.display())),
-    );
-    parts.extend(config.config.set.iter().map(|a| format!("--set {a}")));
-    parts.join(", then ")
+    config.sources().describe(recorded)
 }
 
 #[derive(Debug, Args)]

@@ -1,7 +1,6 @@
 //! `gearnoise sweep`: steady-state studies over one- or two-parameter grids.
 //! Formats and plots are documented in `docs/sweep.md`.
 
-use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -9,13 +8,14 @@ use clap::Args;
 use super::analyze::MethodArg;
 use super::progress::Progress;
 use super::ConfigArgs;
-use crate::analysis::{run_sweep, sweep_csv, sweep_json, Grid, SweepPoint};
+use crate::analysis::{sweep_csv, sweep_json, Grid, SweepPoint};
 use crate::config::{registry, ParamSet};
 use crate::dynamics::lti::natural_frequencies;
 use crate::dynamics::{GearSystem, Method};
 use crate::error::{Error, Result};
 use crate::plots::{campbell, heat_map, line_chart, waterfall, RpmSpectrum, Series};
 use crate::tables::{check_destination, sweep_table, write_parquet, Provenance};
+use gearnoise_commands::sweep as commands;
 
 /// The speed parameter that adds a waterfall and a Campbell diagram.
 const SPEED: &str = "operating.speed_rpm";
@@ -60,49 +60,46 @@ pub struct SweepArgs {
 
 pub fn run(args: &SweepArgs) -> Result<()> {
     let base = args.config.load()?;
-    let grid = Grid::parse(&args.over)?;
+    let grid = commands::grid(&args.over)?;
     let method = match args.method {
         MethodArg::Shooting => Method::Shooting,
         MethodArg::Transient => Method::Transient,
     };
-    let jobs = match args.jobs {
-        Some(0) => return Err(Error::invalid("--jobs", 0, "a number of threads >= 1")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, NonZeroUsize::get),
-    };
+    let jobs = commands::jobs(args.jobs)?;
     if let Some(path) = &args.parquet {
         check_destination("--parquet", path)?;
     }
     let mut progress = Progress::new(grid.len(), "points");
-    let points = run_sweep(&base, &grid, method, jobs, |done| progress.update(done));
+    let swept = commands::run(&base, grid, method, jobs, |done| progress.update(done));
     progress.finish();
+    let (grid, points) = (&swept.grid, &swept.points);
 
     let mut written = Vec::new();
     let json = (args.json || args.out_json.is_some()).then(|| {
-        serde_json::to_string_pretty(&sweep_json(&grid, &points)).expect("sweep serialises")
+        serde_json::to_string_pretty(&sweep_json(grid, points)).expect("sweep serialises")
     });
     if let (Some(path), Some(text)) = (&args.out_json, &json) {
         write_file("--out-json", path, &format!("{text}\n"))?;
         written.push(path.clone());
     }
     if let Some(path) = &args.csv {
-        write_file("--csv", path, &sweep_csv(&grid, &points))?;
+        write_file("--csv", path, &sweep_csv(grid, points))?;
         written.push(path.clone());
     }
     if let Some(path) = &args.parquet {
-        let table = sweep_table(&base, &grid, &points, &Provenance::of_command("sweep"))?;
+        let table = sweep_table(&base, grid, points, &Provenance::of_command("sweep"))?;
         write_parquet("--parquet", path, &table)?;
         written.push(path.clone());
     }
     let ok = points.iter().filter(|p| p.outcome.is_ok()).count();
     if let Some(dir) = &args.plots {
         if ok > 0 {
-            written.extend(plots(dir, &base, &grid, &points)?);
+            written.extend(plots(dir, &base, grid, points)?);
         }
     }
     match (&json, args.json) {
         (Some(text), true) => println!("{text}"),
-        _ => print!("{}", table(&grid, &points)),
+        _ => print!("{}", table(grid, points)),
     }
     for path in &written {
         // stdout must stay pure JSON with --json.
@@ -112,12 +109,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             println!("wrote {}", path.display());
         }
     }
-    match points.iter().find_map(|p| p.outcome.as_ref().err()) {
-        Some(first) if ok == 0 => Err(Error::Unsupported(format!(
-            "all {} grid points failed; the first: {first}",
-            points.len()
-        ))),
-        _ => Ok(()),
+    match swept.all_failed() {
+        Some(e) => Err(e),
+        None => Ok(()),
     }
 }
 

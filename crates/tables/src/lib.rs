@@ -14,10 +14,13 @@ pub mod comparison;
 pub mod harmonics;
 pub mod provenance;
 pub mod replayed;
+pub mod topics;
 mod write;
 
+pub use arrow_array::RecordBatch;
 pub use comparison::comparison_table;
 pub use harmonics::{analysis_table, sweep_table};
 pub use provenance::{params_hash, Provenance};
 pub use replayed::replay_table;
-pub use write::{check_destination, write_parquet};
+pub use topics::topic_table;
+pub use write::{check_destination, ipc_stream, write_parquet};

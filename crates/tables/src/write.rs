@@ -4,6 +4,7 @@ use std::fs::File;
 use std::path::Path;
 
 use arrow_array::RecordBatch;
+use arrow_ipc::writer::StreamWriter;
 use gearnoise_core::error::{Error, Result};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, ZstdLevel};
@@ -41,4 +42,17 @@ pub fn write_parquet(option: &str, path: &Path, batch: &RecordBatch) -> Result<(
     writer.write(batch).map_err(|e| fail(&e))?;
     writer.close().map_err(|e| fail(&e))?;
     Ok(())
+}
+
+/// `batch` as an Arrow IPC stream (schema, field metadata and the one batch,
+/// uncompressed): the exact buffers, which `pyarrow.ipc.open_stream` reads
+/// back bit for bit (the Python package hands tables over this way).
+pub fn ipc_stream(batch: &RecordBatch) -> Result<Vec<u8>> {
+    let fail = |e: arrow_schema::ArrowError| Error::Unsupported(format!("Arrow IPC: {e}"));
+    let mut out = Vec::new();
+    let mut writer = StreamWriter::try_new(&mut out, &batch.schema()).map_err(fail)?;
+    writer.write(batch).map_err(fail)?;
+    writer.finish().map_err(fail)?;
+    drop(writer);
+    Ok(out)
 }

@@ -1,0 +1,114 @@
+//! `replay`: the model on a recorded run's inputs, optionally into a new bag,
+//! and the summary the CLI prints.
+
+use std::path::Path;
+use std::time::Instant;
+
+use gearnoise_core::config::ParamSet;
+use gearnoise_core::error::Result;
+use gearnoise_messages::HarmonicSpl;
+use gearnoise_session::session::recorded_params::RecordSource;
+use gearnoise_session::session::replay::{open_for_replay, replay_timed, ReplayReport};
+use gearnoise_session::session::Output;
+use gearnoise_tables::{replay_table, Provenance, RecordBatch};
+
+use crate::sources::RecordedSources;
+
+/// A finished replay.
+#[derive(Debug, Clone)]
+pub struct Replayed {
+    /// Counts, the span replayed and the bag written.
+    pub report: ReplayReport,
+    /// The parameters the model ran on.
+    pub params: ParamSet,
+    /// Which copy of the bag's record was applied (None: the preset).
+    pub recorded: Option<RecordSource>,
+    /// Where the parameters came from ([`RecordedSources::describe`]).
+    pub parameters: String,
+    /// The harmonic reports produced, in order (kept when asked for).
+    pub reports: Vec<HarmonicSpl>,
+    /// The table of `replay --parquet` (docs/parquet.md), when asked for.
+    pub table: Option<RecordBatch>,
+    /// Wall time of the replay, s.
+    pub wall_s: f64,
+}
+
+impl Replayed {
+    /// Input messages replayed, over all topics.
+    pub fn inputs(&self) -> u64 {
+        self.report.inputs.values().sum()
+    }
+}
+
+/// Replays the bag at `input` with its parameters per `sources`, into a new
+/// bag at `out` if given. With `tabulate` the harmonic reports are kept and
+/// tabulated. `before` runs once the parameters are known, before any work
+/// (the CLI checks its `--parquet` destination there); `progress(done,
+/// total)` is called every 64 messages.
+pub fn run(
+    input: &Path,
+    out: Option<&Path>,
+    sources: &RecordedSources,
+    tabulate: bool,
+    warnings: &mut Vec<String>,
+    before: impl FnOnce() -> Result<()>,
+    progress: impl FnMut(u64, u64),
+) -> Result<Replayed> {
+    let start = Instant::now();
+    let reader = open_for_replay(input)?;
+    let (params, recorded) = sources.load_for_open(&reader, input, warnings)?;
+    before()?;
+    let mut reports = Vec::new();
+    let report = replay_timed(
+        &reader,
+        input,
+        out,
+        &params,
+        None,
+        |e| {
+            if let (true, Output::Harmonics(h)) = (tabulate, &e.output) {
+                reports.push(h.clone());
+            }
+        },
+        progress,
+    )?;
+    let wall_s = start.elapsed().as_secs_f64();
+    let table = if tabulate {
+        let provenance = Provenance::of_open_bag("replay", input, &reader);
+        Some(replay_table(&reports, &params, &provenance)?)
+    } else {
+        None
+    };
+    Ok(Replayed {
+        report,
+        parameters: sources.describe(recorded),
+        params,
+        recorded,
+        reports,
+        table,
+        wall_s,
+    })
+}
+
+/// The lines the CLI prints about the live comparison and rejected inputs
+/// (after the first line and the parameters).
+pub fn notes(r: &Replayed) -> Vec<String> {
+    let mut lines = Vec::new();
+    let wanted = r.params.word("compare.measured_topic");
+    match (&r.report.measured_topic, wanted.is_empty()) {
+        (Some(topic), _) => lines.push(format!(
+            "live comparison: {} comparisons of {topic}",
+            r.report.comparisons
+        )),
+        (None, false) => lines.push(format!(
+            "live comparison: no topic {wanted} of type {} in the bag, nothing compared \
+             (--set compare.measured_topic=NAME names the recorded one)",
+            r.params.word("compare.measured_type")
+        )),
+        (None, true) => {}
+    }
+    for (field, n) in &r.report.rejected {
+        lines.push(format!("rejected {field}: {n}"));
+    }
+    lines
+}
