@@ -8,7 +8,7 @@ use std::process::Command;
 
 /// The workspace's crates from the ground up (docs/architecture.md): a crate
 /// may depend only on crates of a lower layer. `core` is floor 1.
-const LAYERS: [(&str, u32); 9] = [
+const LAYERS: [(&str, u32); 10] = [
     ("gearnoise-core", 1),
     ("gearnoise-model", 2),
     ("gearnoise-recording", 2),
@@ -18,6 +18,8 @@ const LAYERS: [(&str, u32); 9] = [
     ("gearnoise-fixtures", 4),
     ("gearnoise-commands", 5),
     ("gearnoise", 6),
+    // The Python extension (python/): beside the application, never under it.
+    ("gearnoise-python", 6),
 ];
 
 fn root() -> PathBuf {
@@ -27,6 +29,7 @@ fn root() -> PathBuf {
 /// Directory of each crate of [`LAYERS`].
 fn crate_dir(name: &str) -> PathBuf {
     match name.strip_prefix("gearnoise-") {
+        Some("python") => root().join("python"),
         Some(short) => root().join("crates").join(short),
         None => root(),
     }
@@ -181,7 +184,7 @@ fn resolved(package: &str) -> Vec<String> {
 #[test]
 fn the_lower_layers_build_without_dds_charts_or_cli() {
     let heavy = ["ros2-client", "rustdds", "plotters", "clap", "signal-hook"];
-    let cases: [(&str, &[&str]); 8] = [
+    let cases: [(&str, &[&str]); 9] = [
         ("gearnoise-core", &["mcap", "nalgebra"]),
         (
             "gearnoise-model",
@@ -196,6 +199,8 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
         ("gearnoise-fixtures", &[]),
         ("gearnoise-tables", &["gearnoise-fixtures"]),
         ("gearnoise-commands", &["gearnoise-fixtures"]),
+        // The Python extension links neither the DDS stack nor the application.
+        ("gearnoise-python", &["gearnoise"]),
     ];
     for (package, also_absent) in cases {
         let tree = resolved(package);

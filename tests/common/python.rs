@@ -12,15 +12,19 @@ use std::process::Command;
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-/// Pinned packages: the independent MCAP/rosbag2 readers, Cyclone DDS (the interop peer)
-/// and the Parquet readers (pyarrow, DuckDB).
-pub const REQUIREMENTS: [&str; 6] = [
+/// Pinned packages: the independent MCAP/rosbag2 readers, Cyclone DDS (the interop peer),
+/// the Parquet readers (pyarrow, DuckDB), and for the gearnoise Python package
+/// (tests/python_package.rs) its builder maturin, Dask and matplotlib (examples/fleet.py).
+pub const REQUIREMENTS: [&str; 9] = [
     "mcap==1.6.0",
     "mcap-ros2-support==0.6.0",
     "rosbags==0.11.9",
     "cyclonedds==11.0.1",
     "pyarrow==27.0.0",
     "duckdb==2.0.1",
+    "maturin==1.16.0",
+    "dask[distributed]==2026.11.0",
+    "matplotlib==3.11.2",
 ];
 
 fn target_dir() -> PathBuf {
@@ -81,6 +85,18 @@ impl Drop for DirLock {
     }
 }
 
+/// `python -m pip install ARGS` (not bin/pip: a venv copied from another checkout keeps
+/// that checkout's path in its scripts' shebangs).
+fn pip_install(python: &Path, args: &[&str], what: &str) {
+    run(
+        Command::new(python)
+            .args(["-m", "pip", "install", "--disable-pip-version-check"])
+            .arg("--quiet")
+            .args(args),
+        what,
+    );
+}
+
 fn setup() -> PathBuf {
     let target = target_dir();
     fs::create_dir_all(&target).expect("create target/");
@@ -98,10 +114,9 @@ fn setup() -> PathBuf {
             "python3 -m venv target/pyenv",
         );
     }
-    run(
-        Command::new(env.join("bin").join("pip"))
-            .args(["install", "--disable-pip-version-check", "--quiet"])
-            .args(REQUIREMENTS),
+    pip_install(
+        &python,
+        &REQUIREMENTS,
         "pip install of the independent readers",
     );
     fs::write(&marker, wanted).expect("write the pyenv marker");
@@ -113,6 +128,45 @@ fn setup() -> PathBuf {
 pub fn python() -> PathBuf {
     static READY: OnceLock<PathBuf> = OnceLock::new();
     READY.get_or_init(setup).clone()
+}
+
+/// Builds the gearnoise wheel (`python/`, maturin, release, in the workspace's target dir
+/// so the compiled dependencies are shared) and installs it into the virtualenv, once per
+/// test process, under a cross-process lock; returns the virtualenv's python.
+pub fn with_gearnoise() -> PathBuf {
+    static READY: OnceLock<PathBuf> = OnceLock::new();
+    READY
+        .get_or_init(|| {
+            let python = python();
+            let target = target_dir();
+            let _lock = DirLock::acquire(target.join("pywheel.lock"));
+            let wheels = target.join("wheels");
+            let _ = fs::remove_dir_all(&wheels);
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            run(
+                Command::new(&python)
+                    .current_dir(root)
+                    .args(["-m", "maturin", "build", "--release", "--quiet"])
+                    .args(["-m", "python/Cargo.toml"])
+                    .arg("--target-dir")
+                    .arg(&target)
+                    .arg("-o")
+                    .arg(&wheels)
+                    .arg("-i")
+                    .arg(&python),
+                "maturin build of python/",
+            );
+            let wheel = fs::read_dir(&wheels)
+                .expect("maturin wrote target/wheels")
+                .map(|e| e.unwrap().path())
+                .find(|p| p.extension().is_some_and(|x| x == "whl"))
+                .expect("a wheel in target/wheels");
+            let wheel = wheel.display().to_string();
+            let args = ["--no-deps", "--force-reinstall", wheel.as_str()];
+            pip_install(&python, &args, "pip install of the gearnoise wheel");
+            python
+        })
+        .clone()
 }
 
 /// Runs `tests/python/<script>` with `args` and parses its JSON output; panics with the
