@@ -92,6 +92,12 @@ summary = gearnoise.replay(bags[3], os.path.join(work, "replayed-py"), ["bearing
 same_table(summary["table"], pq.read_table(p), "replay")
 assert summary["harmonics"] == summary["table"].column("report").to_pylist()[-1] + 1
 assert summary["bag"]["messages"] > 0 and os.path.isdir(summary["bag"]["dir"])
+# The replayed bag's HarmonicSpl topic read back: the replay table's numbers.
+reports = gearnoise.read_bag(summary["bag"]["dir"], "/gearnoise/harmonics")
+assert reports.num_rows == summary["table"].num_rows > 0
+for name in reports.schema.names:
+    if name != "log_time":
+        assert reports.column(name).equals(summary["table"].column(name)), name
 
 # read_bag against the independent MCAP reader (mcap + mcap-ros2-support).
 from mcap.reader import make_reader
