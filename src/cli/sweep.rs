@@ -308,9 +308,10 @@ fn speed_plots(
     // Natural frequencies do not depend on the speed: those of the slice's
     // first point, which is grid point 0.
     let params = grid.params(base, 0)?;
-    let system = GearSystem::from_params(&params.typed())?;
+    let typed = params.typed();
+    let system = GearSystem::from_params(&typed)?;
     let modes = natural_frequencies(&system);
-    let naturals: Vec<f64> = if params.word("analysis.model").starts_with("6dof") {
+    let naturals: Vec<f64> = if typed.analysis.model.is_six_dof() {
         modes.six_dof_hz.to_vec()
     } else {
         modes.one_dof_hz.clone()
@@ -321,7 +322,7 @@ fn speed_plots(
     } else {
         (0.95 * lo, 1.05 * lo.max(1.0))
     };
-    let teeth = u32::try_from(params.int("gear.pinion.teeth")).unwrap_or(1);
+    let teeth = typed.gear.pinion.teeth;
     out.extend(campbell(
         dir.join("campbell"),
         &format!("Campbell diagram: mesh harmonics and LTI natural frequencies{other}"),

@@ -55,7 +55,7 @@ pub fn reference_params(params: &ParamSet, reference: Reference) -> Result<Param
             p.apply_set("undulation.gear.kind=smooth")?;
         }
         Reference::Lti => {
-            let lti = if p.word("analysis.model").starts_with("6dof") {
+            let lti = if p.typed().analysis.model.is_six_dof() {
                 "6dof-lti"
             } else {
                 "1dof-lti"

@@ -182,7 +182,7 @@ pub fn options(
     let scale =
         unit_scale(&s.unit)? / check_option("--sensitivity", s.sensitivity, SENSITIVITY_RANGE, "")?;
     let order = OrderSettings {
-        teeth: params.int("gear.pinion.teeth") as u32,
+        teeth: params.typed().gear.pinion.teeth,
         revolutions: count("--revolutions", s.revolutions, 1000)?,
         harmonics: count("--harmonics", s.harmonics, 200)?,
         max_speed_variation: check_option(

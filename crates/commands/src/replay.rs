@@ -94,18 +94,18 @@ pub fn run(
 /// (after the first line and the parameters).
 pub fn notes(r: &Replayed) -> Vec<String> {
     let mut lines = Vec::new();
-    let wanted = r.params.word("compare.measured_topic");
-    match (&r.report.measured_topic, wanted.is_empty()) {
+    let compare = r.params.typed().compare;
+    match (&r.report.measured_topic, &compare.measured_topic) {
         (Some(topic), _) => lines.push(format!(
             "live comparison: {} comparisons of {topic}",
             r.report.comparisons
         )),
-        (None, false) => lines.push(format!(
+        (None, Some(wanted)) => lines.push(format!(
             "live comparison: no topic {wanted} of type {} in the bag, nothing compared \
              (--set compare.measured_topic=NAME names the recorded one)",
-            r.params.word("compare.measured_type")
+            compare.measured_type.word()
         )),
-        (None, true) => {}
+        (None, None) => {}
     }
     for (field, n) in &r.report.rejected {
         lines.push(format!("rejected {field}: {n}"));
