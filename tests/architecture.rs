@@ -8,7 +8,7 @@ use std::process::Command;
 
 /// The workspace's crates from the ground up (docs/architecture.md): a crate
 /// may depend only on crates of a lower layer. `core` is floor 1.
-const LAYERS: [(&str, u32); 8] = [
+const LAYERS: [(&str, u32); 10] = [
     ("gearnoise-core", 1),
     ("gearnoise-model", 2),
     ("gearnoise-recording", 2),
@@ -16,7 +16,9 @@ const LAYERS: [(&str, u32); 8] = [
     ("gearnoise-session", 3),
     ("gearnoise-tables", 4),
     ("gearnoise-fixtures", 4),
-    ("gearnoise", 5),
+    ("gearnoise-node", 4),
+    ("gearnoise-probe", 5),
+    ("gearnoise", 6),
 ];
 
 fn root() -> PathBuf {
@@ -204,6 +206,21 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
                 "{package} pulls in {absent}: {tree:?}"
             );
         }
+    }
+    // The DDS edge pulls the DDS stack (and the clap RustDDS builds), but no test
+    // support, charts or signal handling.
+    let node = resolved("gearnoise-node");
+    assert!(node.iter().any(|c| c == "ros2-client"), "{node:?}");
+    for absent in [
+        "gearnoise-probe",
+        "gearnoise-fixtures",
+        "plotters",
+        "signal-hook",
+    ] {
+        assert!(
+            !node.iter().any(|c| c == absent),
+            "gearnoise-node pulls in {absent}: {node:?}"
+        );
     }
     // The check can fail: the application does pull the DDS stack and the charts.
     let app = resolved("gearnoise");

@@ -1,5 +1,6 @@
 //! `gearnoise node`, `gearnoise play` and the hidden test peer `gearnoise probe`: thin
-//! shells over [`crate::ros::node`].
+//! shells over [`crate::ros::node`] (the crate `gearnoise-node`) and the test-support
+//! crate `gearnoise-probe`.
 
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -9,9 +10,9 @@ use clap::Args;
 
 use super::ConfigArgs;
 use crate::ros::node::play::{play, PlayOptions};
-use crate::ros::node::probe::{self, ProbeOptions};
 use crate::ros::node::{live, DdsEnv, RosArgs};
 use crate::session::topics::TopicNames;
+use gearnoise_probe::{self as probe, ProbeOptions};
 
 #[derive(Debug, Args)]
 pub struct NodeArgs {

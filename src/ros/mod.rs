@@ -1,11 +1,11 @@
-//! The DDS edge of the virtual sensor: the ROS 2 node ([`node`]: subscriptions
-//! in, a [`crate::session::Session`], publications out), the bag player and the
-//! test probe. The message types and their CDR live one layer down, in
-//! [`crate::messages`]; they are re-exported here under their old paths
-//! (`gearnoise::ros::VibrationBlock`, `gearnoise::ros::cdr`, …), which scripts
-//! and tests use.
+//! The ROS side of the application under its old paths: the DDS edge ([`node`], the
+//! crate `gearnoise-node`: subscriptions in, a [`crate::session::Session`], publications
+//! out; bag playback) and the message types with their CDR, which live one layer down in
+//! [`crate::messages`] and are re-exported here (`gearnoise::ros::VibrationBlock`,
+//! `gearnoise::ros::cdr`, …), which scripts and tests use. The DDS test peer
+//! (`gearnoise probe`) is the test-support crate `gearnoise-probe`.
 
-pub mod node;
+pub use gearnoise_node as node;
 
 pub use crate::messages::*;
 pub use crate::messages::{

@@ -2,12 +2,14 @@
 //! inputs into model inputs and advances the model block by block,
 //! [`session`] is the one loop that live runs, replay and the demo share
 //! (inputs in, outputs recorded and returned), [`compare`] sets measured
-//! streams against predicted ones, and [`demo`] drives a built-in rig.
+//! streams against predicted ones, [`demo`] drives a built-in rig, and
+//! [`diagnostics`] composes the node's `/diagnostics` report from the session's health.
 //! No DDS and no plotting: the node and the charts stand on this layer.
 #![forbid(unsafe_code)]
 
 pub mod compare;
 pub mod demo;
+pub mod diagnostics;
 pub mod pipeline;
 pub mod session;
 

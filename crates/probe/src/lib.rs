@@ -3,6 +3,12 @@
 //! outputs and prints one JSON line per received message, measures input→output latency,
 //! sets parameters through the node's parameter services, and republishes the node's own
 //! prediction scaled by a gain as a "measured" stream for the live comparison.
+//!
+//! Test support, not product: the node tests (`tests/node/`) and the latency and soak
+//! benchmarks drive the node with it. It stands on `gearnoise-node` (the same topic
+//! table, QoS and discovery wait as the node) and the application only wires the hidden
+//! subcommand to [`run`].
+#![forbid(unsafe_code)]
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,18 +19,18 @@ use ros2_client::rcl_interfaces::{SetParametersRequest, SetParametersResponse};
 use ros2_client::{Name, NodeName, NodeOptions, Parameter, ServiceMapping, ServiceTypeName};
 use serde_json::json;
 
-use super::params::to_ros;
-use super::topics::{
-    publisher, qos_profile, subscription, wait_for_discovery, wall_ns, SpinnerThread,
-};
-use super::DdsEnv;
-use crate::config::Value;
-use crate::error::{Error, Result};
-use crate::messages::{
+use gearnoise_core::config::Value;
+use gearnoise_core::error::{Error, Result};
+use gearnoise_messages::{
     DiagnosticArray, Float64MultiArray, HarmonicComparison, HarmonicSpl, Header, JointState,
     ShaftState, SurfaceProfile, Time, VibrationBlock,
 };
-use crate::session::topics::{self as qos, TopicNames};
+use gearnoise_node::params::to_ros;
+use gearnoise_node::topics::{
+    publisher, qos_profile, subscription, wait_for_discovery, wall_ns, SpinnerThread,
+};
+use gearnoise_node::DdsEnv;
+use gearnoise_session::session::topics::{self as qos, TopicNames};
 
 /// What the probe does.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,10 +1,15 @@
 //! Health of the running node on `/diagnostics`: real-time factor, block compute time,
 //! overruns, input age and the rejected-input counters per field (STALE without input; WARN
-//! for rejected or undecodable input in the period, quoted as bounded, escaped snippets).
+//! for rejected or undecodable input in the period, quoted as bounded, escaped snippets),
+//! and the live comparison's measured-stream counters ([`annotate`]). The node publishes
+//! the report; composing it needs no DDS.
 
 use std::time::Duration;
 
+use crate::compare::short_number;
+use crate::compare::signal::RATE_FIELD;
 use crate::messages::{DiagnosticArray, DiagnosticStatus, Header, KeyValue, Time};
+use crate::session::compare::MeasuredStats;
 use crate::session::{Health, Rejected};
 use crate::snippet::{snippet, MAX_NAME_BYTES, MAX_QUOTE_BYTES};
 
@@ -150,6 +155,48 @@ pub fn report(stamp: Time, health: &Health, stats: &LoopStats, block_s: f64) -> 
     }
 }
 
+/// Adds the measured stream's counters `s` to the node's status in `d`; bad messages,
+/// and blocks whose own sample rate `compare.sample_rate_hz` replaced, since the last
+/// report (`reported`: the counters then) raise an OK status to WARN.
+pub fn annotate(d: &mut DiagnosticArray, s: &MeasuredStats, reported: &mut MeasuredStats) {
+    let Some(status) = d.status.first_mut() else {
+        return;
+    };
+    status.values.extend([
+        KeyValue::new("compare.measured_messages", s.messages),
+        KeyValue::new("compare.bad_measured_messages", s.bad),
+        KeyValue::new("compare.comparisons", s.comparisons),
+        KeyValue::new("compare.replaced_rate_blocks", s.replaced_rate_blocks),
+    ]);
+    let mut warnings = Vec::new();
+    if let Some(why) = &s.last_bad {
+        status
+            .values
+            .push(KeyValue::new("compare.last_bad_measured", why));
+        if s.bad > reported.bad {
+            warnings.push(format!(
+                "{} bad measured message(s); last: {why}",
+                s.bad - reported.bad
+            ));
+        }
+    }
+    if let Some((own, given)) = s.last_replaced_rate_hz {
+        if s.replaced_rate_blocks > reported.replaced_rate_blocks {
+            warnings.push(format!(
+                "{} measured block(s) whose own {RATE_FIELD} ({} Hz) compare.sample_rate_hz {} Hz replaces (levels and times follow compare.sample_rate_hz)",
+                s.replaced_rate_blocks - reported.replaced_rate_blocks,
+                short_number(own),
+                short_number(given)
+            ));
+        }
+    }
+    if !warnings.is_empty() && status.level == DiagnosticStatus::OK {
+        status.level = DiagnosticStatus::WARN;
+        status.message = warnings.join("; ");
+    }
+    *reported = s.clone();
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,5 +260,72 @@ mod tests {
                 kv.value.len()
             );
         }
+    }
+
+    /// An OK status annotated with `stats`.
+    fn annotated(stats: &MeasuredStats, reported: &mut MeasuredStats) -> DiagnosticStatus {
+        let mut d = DiagnosticArray {
+            status: vec![DiagnosticStatus::default()],
+            ..DiagnosticArray::default()
+        };
+        annotate(&mut d, stats, reported);
+        d.status.remove(0)
+    }
+
+    #[test]
+    fn bad_measured_messages_turn_an_ok_status_warn_once() {
+        let mut stats = MeasuredStats {
+            messages: 12,
+            bad: 2,
+            last_bad: Some("the field holds no samples".into()),
+            comparisons: 3,
+            ..MeasuredStats::default()
+        };
+        let mut reported = MeasuredStats::default();
+        let s = &annotated(&stats, &mut reported);
+        assert_eq!(s.level, DiagnosticStatus::WARN);
+        assert!(s
+            .message
+            .starts_with("2 bad measured message(s); last: the field"));
+        let value = |k: &str| {
+            s.values
+                .iter()
+                .find(|v| v.key == k)
+                .map(|v| v.value.clone())
+        };
+        assert_eq!(value("compare.measured_messages").as_deref(), Some("12"));
+        assert_eq!(value("compare.comparisons").as_deref(), Some("3"));
+        // No new bad message: OK again, the counters stay.
+        assert_eq!(annotated(&stats, &mut reported).level, DiagnosticStatus::OK);
+        stats.bad += 1;
+        assert!(annotated(&stats, &mut reported)
+            .message
+            .starts_with("1 bad"));
+    }
+
+    #[test]
+    fn a_replaced_block_rate_turns_an_ok_status_warn_once() {
+        let mut stats = MeasuredStats {
+            messages: 5,
+            replaced_rate_blocks: 5,
+            last_replaced_rate_hz: Some((25_600.0, 51_200.0)),
+            ..MeasuredStats::default()
+        };
+        let mut reported = MeasuredStats::default();
+        let s = &annotated(&stats, &mut reported);
+        assert_eq!(s.level, DiagnosticStatus::WARN);
+        assert_eq!(
+            s.message,
+            "5 measured block(s) whose own sample_rate_hz (25600 Hz) compare.sample_rate_hz 51200 Hz replaces (levels and times follow compare.sample_rate_hz)"
+        );
+        assert!(s
+            .values
+            .iter()
+            .any(|v| v.key == "compare.replaced_rate_blocks" && v.value == "5"));
+        assert_eq!(annotated(&stats, &mut reported).level, DiagnosticStatus::OK);
+        stats.replaced_rate_blocks += 2;
+        assert!(annotated(&stats, &mut reported)
+            .message
+            .starts_with("2 measured block(s)"));
     }
 }
