@@ -170,14 +170,14 @@ pub fn independent_readers_agree(
 pub fn input_bag(dir: &Path, t0: u64, seconds: f64) -> std::path::PathBuf {
     use gearnoise::recording::{BagWriter, TopicSpec, WriterOptions};
     use gearnoise::ros::{to_cdr_payload, Header, RosMessage, ShaftState, Time};
-    use gearnoise::session::topics::shaft_state_qos;
+    use gearnoise::session::topics::SHAFT_STATE;
     let bag = dir.join("input");
     let mut w = BagWriter::create(&bag, WriterOptions::default()).unwrap();
     let spec = TopicSpec {
         topic: "/drive/shaft_state".into(),
         type_name: ShaftState::TYPE.ros2_name(),
         schema_text: gearnoise::ros::ros2msg_schema(&ShaftState::TYPE.ros2_name()).unwrap(),
-        qos_profiles: shaft_state_qos().rosbag2_yaml(),
+        qos_profiles: SHAFT_STATE.qos.rosbag2_yaml(),
     };
     let id = w.add_topic(&spec).unwrap();
     for k in 0..(seconds * 100.0) as u64 {

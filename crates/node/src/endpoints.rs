@@ -6,7 +6,7 @@ use ros2_client::dds::rustdds::mio1::{Interest, Poll, Token};
 use ros2_client::{Node, Publisher, Subscription};
 
 use super::measured::MeasuredSubscription;
-use super::topics::{publisher, subscription};
+use super::topics::{advertise, subscribe};
 use crate::diagnostics::LoopStats;
 use crate::error::{Error, Result};
 use crate::messages::{
@@ -14,7 +14,7 @@ use crate::messages::{
     SurfaceProfile, VibrationBlock,
 };
 use crate::session::compare::CompareConfig;
-use crate::session::topics::{self as qos, TopicNames};
+use crate::session::topics::{self as table, TopicNames};
 use crate::session::{Emitted, Output};
 
 /// Takes every message there is (readiness is edge-triggered); counts in `stats` those
@@ -60,11 +60,11 @@ impl Readers {
         measured: Option<(&CompareConfig, &str)>,
     ) -> Result<Self> {
         Ok(Readers {
-            shaft: subscription(node, &names.shaft_state, qos::shaft_state_qos())?,
-            joint: subscription(node, &names.joint_states, qos::joint_states_qos())?,
-            profile: subscription(node, &names.surface_profile, qos::surface_profile_qos())?,
+            shaft: subscribe(node, &names.shaft_state, &table::SHAFT_STATE)?,
+            joint: subscribe(node, &names.joint_states, &table::JOINT_STATES)?,
+            profile: subscribe(node, &names.surface_profile, &table::SURFACE_PROFILE)?,
             clock: match sim_time {
-                true => Some(subscription(node, &names.clock, qos::clock_qos())?),
+                true => Some(subscribe(node, &names.clock, &table::CLOCK)?),
                 false => None,
             },
             measured: match measured {
@@ -107,11 +107,11 @@ impl Writers {
     /// Publishers on `node` of the topics of `names` (the comparison if `comparing`).
     pub(crate) fn create(node: &mut Node, names: &TopicNames, comparing: bool) -> Result<Self> {
         Ok(Writers {
-            vibration: publisher(node, &names.vibration, qos::vibration_qos())?,
-            harmonics: publisher(node, &names.harmonics, qos::harmonics_qos())?,
-            diagnostics: publisher(node, &names.diagnostics, qos::diagnostics_qos())?,
+            vibration: advertise(node, &names.vibration, &table::VIBRATION)?,
+            harmonics: advertise(node, &names.harmonics, &table::HARMONICS)?,
+            diagnostics: advertise(node, &names.diagnostics, &table::DIAGNOSTICS)?,
             comparison: match comparing {
-                true => Some(publisher(node, &names.comparison, qos::comparison_qos())?),
+                true => Some(advertise(node, &names.comparison, &table::COMPARISON)?),
                 false => None,
             },
         })

@@ -47,18 +47,7 @@ pub struct NodeSummary {
 
 /// The topic names after `--ros-args` remaps.
 pub fn resolved_names(ros: &RosArgs) -> TopicNames {
-    let d = TopicNames::default();
-    TopicNames {
-        shaft_state: ros.resolve_topic(&d.shaft_state),
-        joint_states: ros.resolve_topic(&d.joint_states),
-        surface_profile: ros.resolve_topic(&d.surface_profile),
-        vibration: ros.resolve_topic(&d.vibration),
-        harmonics: ros.resolve_topic(&d.harmonics),
-        comparison: ros.resolve_topic(&d.comparison),
-        diagnostics: ros.resolve_topic(&d.diagnostics),
-        clock: ros.resolve_topic(&d.clock),
-        parameter_events: ros.resolve_topic(&d.parameter_events),
-    }
+    TopicNames::default().map(|t| ros.resolve_topic(t))
 }
 
 /// Runs the node until `stop` is set (by SIGINT/SIGTERM), then finishes the recording.

@@ -14,7 +14,7 @@ use crate::messages::{
     to_cdr_payload, AccelStamped, Float64MultiArray, Imu, RosMessage, Time, VibrationBlock,
 };
 use crate::session::compare::{CompareConfig, Measured};
-use crate::session::topics::measured_qos;
+use crate::session::topics::MEASURED_QOS;
 
 /// A subscription to the measured topic, of the configured type.
 pub enum MeasuredSubscription {
@@ -50,7 +50,7 @@ fn take_all<M: RosMessage + serde::Serialize + 'static>(
 impl MeasuredSubscription {
     /// Subscribes to `name` with the type of `config`.
     pub fn new(node: &mut Node, name: &str, config: &CompareConfig) -> Result<Self> {
-        let q = measured_qos();
+        let q = MEASURED_QOS;
         Ok(match config.type_name.as_str() {
             "sensor_msgs/msg/Imu" => Self::Imu(subscription(node, name, q)?),
             "geometry_msgs/msg/AccelStamped" => Self::AccelStamped(subscription(node, name, q)?),

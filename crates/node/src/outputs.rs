@@ -4,11 +4,11 @@ use std::time::Duration;
 
 use ros2_client::{Node, NodeName, NodeOptions, Publisher};
 
-use super::topics::{publisher, wait_for_discovery, SpinnerThread};
+use super::topics::{advertise, wait_for_discovery, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
 use crate::messages::{HarmonicSpl, VibrationBlock};
-use crate::session::topics::{self as qos, TopicNames};
+use crate::session::topics::{self as table, TopicNames};
 use crate::session::{Emitted, Output};
 
 /// A DDS participant publishing `VibrationBlock` and `HarmonicSpl` with the node's QoS.
@@ -29,8 +29,8 @@ impl OutputPublisher {
         let mut node = context
             .new_node(node_name, NodeOptions::new().enable_rosout(false))
             .map_err(|e| Error::dds("creating the node", e))?;
-        let vibration = publisher(&mut node, &names.vibration, qos::vibration_qos())?;
-        let harmonics = publisher(&mut node, &names.harmonics, qos::harmonics_qos())?;
+        let vibration = advertise(&mut node, &names.vibration, &table::VIBRATION)?;
+        let harmonics = advertise(&mut node, &names.harmonics, &table::HARMONICS)?;
         let spinner = Some(SpinnerThread::start(&mut node)?);
         Ok(OutputPublisher {
             node,

@@ -18,12 +18,12 @@ use std::time::{Duration, Instant};
 
 use ros2_client::{NodeName, NodeOptions, Publisher};
 
-use super::topics::{publisher, wait_for_discovery, wall_ns, SpinnerThread};
+use super::topics::{advertise, wait_for_discovery, wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
 use crate::messages::{from_cdr_payload, Clock, JointState, ShaftState, SurfaceProfile, Time};
 use crate::recording::BagReader;
-use crate::session::topics as qos;
+use crate::session::topics as table;
 use crate::session::InputKind;
 
 /// Options of [`play`].
@@ -115,13 +115,13 @@ pub fn play(
         // The input types as replay finds them (`pkg/msg/Type` or `pkg/Type`).
         let p = match InputKind::of_type(&t.type_name) {
             Some(InputKind::Shaft) => {
-                Pub::Shaft(publisher(&mut node, &t.topic, qos::shaft_state_qos())?)
+                Pub::Shaft(advertise(&mut node, &t.topic, &table::SHAFT_STATE)?)
             }
             Some(InputKind::Joint) => {
-                Pub::Joint(publisher(&mut node, &t.topic, qos::joint_states_qos())?)
+                Pub::Joint(advertise(&mut node, &t.topic, &table::JOINT_STATES)?)
             }
             Some(InputKind::Profile) => {
-                Pub::Profile(publisher(&mut node, &t.topic, qos::surface_profile_qos())?)
+                Pub::Profile(advertise(&mut node, &t.topic, &table::SURFACE_PROFILE)?)
             }
             // The recorded node's own parameter changes: not republished (a
             // node under playback has its own parameters).
@@ -133,15 +133,16 @@ pub fn play(
         return Err(Error::recording(
             input,
             None,
-            "no input topics (gearnoise_msgs/msg/ShaftState, sensor_msgs/msg/JointState, gearnoise_msgs/msg/SurfaceProfile)",
+            format!(
+                "no input topics ({}, {}, {})",
+                table::SHAFT_STATE.type_name(),
+                table::JOINT_STATES.type_name(),
+                table::SURFACE_PROFILE.type_name()
+            ),
         ));
     }
     let clock_pub = if opts.clock {
-        Some(publisher::<Clock>(
-            &mut node,
-            &opts.clock_topic,
-            qos::clock_qos(),
-        )?)
+        Some(advertise(&mut node, &opts.clock_topic, &table::CLOCK)?)
     } else {
         None
     };

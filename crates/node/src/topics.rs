@@ -1,5 +1,5 @@
-//! Typed topics, publishers and subscriptions with the QoS of `session::topics`, and the
-//! wait for DDS discovery.
+//! Typed topics, publishers and subscriptions with the QoS of the topic table
+//! (`session::topics`), the spinner thread, and the one wait for DDS discovery.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -9,7 +9,7 @@ use ros2_client::{Name, Node, Publisher, QosProfile, Subscription};
 
 use crate::error::{Error, Result};
 use crate::messages::RosMessage;
-use crate::session::topics::TopicQos;
+use crate::session::topics::{Topic, TopicQos};
 
 /// The ros2-client QoS of a [`TopicQos`]. Reliable writers never block the loop: a full
 /// send window fails the publish (counted) instead of waiting.
@@ -61,6 +61,24 @@ pub fn subscription<M: RosMessage + 'static>(
     let t = topic::<M>(node, name, q)?;
     node.create_subscription(&t, Some(qos_profile(q)))
         .map_err(|e| Error::dds(&format!("subscribing to {name}"), e))
+}
+
+/// A publisher of the table's `topic` on `name` (its default name or a remap).
+pub fn advertise<M: RosMessage + serde::Serialize>(
+    node: &mut Node,
+    name: &str,
+    topic: &Topic<M>,
+) -> Result<Publisher<M>> {
+    publisher(node, name, topic.qos)
+}
+
+/// A subscription to the table's `topic` on `name` (its default name or a remap).
+pub fn subscribe<M: RosMessage + 'static>(
+    node: &mut Node,
+    name: &str,
+    topic: &Topic<M>,
+) -> Result<Subscription<M>> {
+    subscription(node, name, topic.qos)
 }
 
 /// Runs the node's spinner (discovery, parameter services) on its own thread.

@@ -21,16 +21,13 @@ use serde_json::json;
 
 use gearnoise_core::config::Value;
 use gearnoise_core::error::{Error, Result};
-use gearnoise_messages::{
-    DiagnosticArray, Float64MultiArray, HarmonicComparison, HarmonicSpl, Header, JointState,
-    ShaftState, SurfaceProfile, Time, VibrationBlock,
-};
+use gearnoise_messages::{Float64MultiArray, Header, JointState, ShaftState, SurfaceProfile, Time};
 use gearnoise_node::params::to_ros;
 use gearnoise_node::topics::{
-    publisher, qos_profile, subscription, wait_for_discovery, wall_ns, SpinnerThread,
+    advertise, publisher, qos_profile, subscribe, wait_for_discovery, wall_ns, SpinnerThread,
 };
 use gearnoise_node::DdsEnv;
-use gearnoise_session::session::topics::{self as qos, TopicNames};
+use gearnoise_session::session::topics::{self as table, TopicNames, TopicQos};
 
 /// What the probe does.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,25 +102,24 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
         )
         .map_err(|e| Error::dds("creating the node", e))?;
     let n = &o.names;
-    let shaft = publisher::<ShaftState>(&mut node, &n.shaft_state, qos::shaft_state_qos())?;
-    let joint = publisher::<JointState>(&mut node, &n.joint_states, qos::joint_states_qos())?;
-    let profile =
-        publisher::<SurfaceProfile>(&mut node, &n.surface_profile, qos::surface_profile_qos())?;
+    let shaft = advertise(&mut node, &n.shaft_state, &table::SHAFT_STATE)?;
+    let joint = advertise(&mut node, &n.joint_states, &table::JOINT_STATES)?;
+    let profile = advertise(&mut node, &n.surface_profile, &table::SURFACE_PROFILE)?;
     let listening = o.listen_s > 0.0 || o.latency_steps > 0;
     let subs = if listening {
         Some((
-            subscription::<VibrationBlock>(&mut node, &n.vibration, qos::vibration_qos())?,
-            subscription::<HarmonicSpl>(&mut node, &n.harmonics, qos::harmonics_qos())?,
-            subscription::<DiagnosticArray>(&mut node, &n.diagnostics, qos::diagnostics_qos())?,
-            subscription::<HarmonicComparison>(&mut node, &n.comparison, qos::comparison_qos())?,
+            subscribe(&mut node, &n.vibration, &table::VIBRATION)?,
+            subscribe(&mut node, &n.harmonics, &table::HARMONICS)?,
+            subscribe(&mut node, &n.diagnostics, &table::DIAGNOSTICS)?,
+            subscribe(&mut node, &n.comparison, &table::COMPARISON)?,
         ))
     } else {
         None
     };
     let echo = match &o.echo {
         Some((topic, gain)) => Some((
-            subscription::<VibrationBlock>(&mut node, &n.vibration, qos::vibration_qos())?,
-            publisher::<Float64MultiArray>(&mut node, topic, qos::vibration_qos())?,
+            subscribe(&mut node, &n.vibration, &table::VIBRATION)?,
+            publisher::<Float64MultiArray>(&mut node, topic, table::VIBRATION.qos)?,
             *gain,
         )),
         None => None,
@@ -132,7 +128,7 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
     let setter = if o.set_params.is_empty() {
         None
     } else {
-        let sq = qos_profile(qos::TopicQos {
+        let sq = qos_profile(TopicQos {
             reliable: true,
             transient_local: false,
             depth: 10,

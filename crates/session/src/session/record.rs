@@ -5,15 +5,12 @@ use std::path::Path;
 use std::time::Duration;
 
 use super::recorded_params::parameter_copies;
-use super::topics::{self, TopicNames, TopicQos};
+use super::topics::{self, Topic, TopicNames, TopicQos};
 use super::{Emitted, Input, Output, Received};
 use crate::config::choice::Compression;
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
-use crate::messages::{
-    ros2msg_schema, to_cdr_payload, Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl,
-    JointState, ParameterEvent, RosMessage, ShaftState, SurfaceProfile, Time, VibrationBlock,
-};
+use crate::messages::{ros2msg_schema, to_cdr_payload, Clock, DiagnosticArray, RosMessage, Time};
 use crate::recording::{BagSummary, BagWriter, Split, TopicId, TopicSpec, WriterOptions};
 
 /// The bag of one session: every input as received (log time = receive time)
@@ -65,8 +62,9 @@ fn spec_of(type_name: &str, topic: &str, qos: TopicQos) -> Result<TopicSpec> {
     })
 }
 
-fn spec<T: RosMessage>(topic: &str, qos: TopicQos) -> Result<TopicSpec> {
-    spec_of(&T::TYPE.ros2_name(), topic, qos)
+/// The channel of the table's `topic` on `name` (its default name or a remap).
+fn spec<T: RosMessage>(name: &str, topic: &Topic<T>) -> Result<TopicSpec> {
+    spec_of(&topic.type_name(), name, topic.qos)
 }
 
 fn stamp_ns(t: Time) -> u64 {
@@ -84,34 +82,13 @@ impl SessionRecorder {
     ) -> Result<Self> {
         let mut writer = BagWriter::create(dir, writer_options(params, node)?)?;
         let mut add = |s: Result<TopicSpec>| s.and_then(|s| writer.add_topic(&s));
-        let shaft_state = add(spec::<ShaftState>(
-            &names.shaft_state,
-            topics::shaft_state_qos(),
-        ))?;
-        let joint_states = add(spec::<JointState>(
-            &names.joint_states,
-            topics::joint_states_qos(),
-        ))?;
-        let surface_profile = add(spec::<SurfaceProfile>(
-            &names.surface_profile,
-            topics::surface_profile_qos(),
-        ))?;
-        let vibration = add(spec::<VibrationBlock>(
-            &names.vibration,
-            topics::vibration_qos(),
-        ))?;
-        let harmonics = add(spec::<HarmonicSpl>(
-            &names.harmonics,
-            topics::harmonics_qos(),
-        ))?;
-        let diagnostics = add(spec::<DiagnosticArray>(
-            &names.diagnostics,
-            topics::diagnostics_qos(),
-        ))?;
-        let parameter_events = add(spec::<ParameterEvent>(
-            &names.parameter_events,
-            topics::parameter_events_qos(),
-        ))?;
+        let shaft_state = add(spec(&names.shaft_state, &topics::SHAFT_STATE))?;
+        let joint_states = add(spec(&names.joint_states, &topics::JOINT_STATES))?;
+        let surface_profile = add(spec(&names.surface_profile, &topics::SURFACE_PROFILE))?;
+        let vibration = add(spec(&names.vibration, &topics::VIBRATION))?;
+        let harmonics = add(spec(&names.harmonics, &topics::HARMONICS))?;
+        let diagnostics = add(spec(&names.diagnostics, &topics::DIAGNOSTICS))?;
+        let parameter_events = add(spec(&names.parameter_events, &topics::PARAMETER_EVENTS))?;
         Ok(SessionRecorder {
             writer,
             shaft_state,
@@ -129,10 +106,7 @@ impl SessionRecorder {
 
     /// Adds the HarmonicComparison output on `topic` (the node's live comparison).
     pub fn add_comparison(&mut self, topic: &str) -> Result<()> {
-        let id = self.writer.add_topic(&spec::<HarmonicComparison>(
-            topic,
-            topics::comparison_qos(),
-        )?)?;
+        let id = self.writer.add_topic(&spec(topic, &topics::COMPARISON)?)?;
         self.comparison = Some(id);
         Ok(())
     }
@@ -142,17 +116,14 @@ impl SessionRecorder {
     pub fn add_measured(&mut self, topic: &str, type_name: &str) -> Result<()> {
         let id = self
             .writer
-            .add_topic(&spec_of(type_name, topic, topics::measured_qos())?)?;
+            .add_topic(&spec_of(type_name, topic, topics::MEASURED_QOS)?)?;
         self.measured = Some(id);
         Ok(())
     }
 
     /// Adds `/clock` (`topic`), the node's time source under `use_sim_time`.
     pub fn add_clock(&mut self, topic: &str) -> Result<()> {
-        self.clock = Some(
-            self.writer
-                .add_topic(&spec::<Clock>(topic, topics::clock_qos())?)?,
-        );
+        self.clock = Some(self.writer.add_topic(&spec(topic, &topics::CLOCK)?)?);
         Ok(())
     }
 

@@ -20,15 +20,16 @@ use std::path::Path;
 
 use crate::config::ParamSet;
 use crate::error::{Error, Result};
-use crate::messages::{from_cdr_payload, ros2msg_schema, to_cdr_payload, RosMessage, StringMsg};
+use crate::messages::{from_cdr_payload, ros2msg_schema, to_cdr_payload, StringMsg};
 use crate::recording::{BagReader, ReadOptions, TopicSpec};
 
 /// Name of the MCAP metadata record holding the parameters.
 pub const PARAMETERS_RECORD: &str = "gearnoise/parameters";
 /// The version of the record's format this build writes and reads.
 pub const PARAMETERS_FORMAT_VERSION: &str = "1";
-/// Topic of the `std_msgs/msg/String` copy of the parameters.
-pub const PARAMETERS_TOPIC: &str = "/gearnoise/parameters";
+/// Topic of the `std_msgs/msg/String` copy of the parameters
+/// ([`super::topics::PARAMETERS`]).
+pub const PARAMETERS_TOPIC: &str = super::topics::PARAMETERS.default_name;
 /// Longest YAML text accepted on [`PARAMETERS_TOPIC`], bytes (as
 /// `metadata.yaml`).
 pub const MAX_PARAMETERS_TEXT_BYTES: usize = 1 << 20;
@@ -52,27 +53,17 @@ pub fn parameters_record(
     (PARAMETERS_RECORD.to_string(), record)
 }
 
-/// QoS of [`PARAMETERS_TOPIC`]: reliable, transient local, depth 1 (one
-/// state, for late joiners, as a latched topic).
-pub fn parameters_qos() -> super::topics::TopicQos {
-    super::topics::TopicQos {
-        reliable: true,
-        transient_local: true,
-        depth: 1,
-    }
-}
-
 /// The [`PARAMETERS_TOPIC`] message holding `record` (a [`parameters_record`]
 /// map): its topic and CDR payload.
 pub fn parameters_message(record: &BTreeMap<String, String>) -> Result<(TopicSpec, Vec<u8>)> {
     let fail = |e: String| Error::recording(PARAMETERS_TOPIC, None, e);
     let data = serde_norway::to_string(record).map_err(|e| fail(e.to_string()))?;
-    let type_name = StringMsg::TYPE.ros2_name();
+    let type_name = super::topics::PARAMETERS.type_name();
     let spec = TopicSpec {
         topic: PARAMETERS_TOPIC.into(),
         schema_text: ros2msg_schema(&type_name).map_err(|e| fail(e.to_string()))?,
         type_name,
-        qos_profiles: parameters_qos().rosbag2_yaml(),
+        qos_profiles: super::topics::PARAMETERS.qos.rosbag2_yaml(),
     };
     let payload = to_cdr_payload(&StringMsg { data }).map_err(|e| fail(e.to_string()))?;
     Ok((spec, payload))
@@ -142,7 +133,7 @@ pub fn recorded_record(
 
 /// The record on [`PARAMETERS_TOPIC`] (a `std_msgs/msg/String`), if the bag has one.
 fn topic_record(reader: &BagReader) -> Result<Option<BTreeMap<String, String>>> {
-    let type_name = StringMsg::TYPE.ros2_name();
+    let type_name = super::topics::PARAMETERS.type_name();
     let is_topic =
         |t: &crate::recording::TopicInfo| t.topic == PARAMETERS_TOPIC && t.type_name == type_name;
     if !reader

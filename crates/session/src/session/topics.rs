@@ -1,45 +1,189 @@
-//! The node's topics: default names and the QoS chosen for each (docs/node.md).
+//! The node's topics, in one table: each topic's default name, message type and QoS
+//! (docs/node.md).
 //!
-//! The same names and QoS are used by the live node, by the recorder (they end
-//! up in the bag's channel metadata and `metadata.yaml`) and by replay, so a
-//! replayed bag looks like a live one.
+//! The live node, its test peer (`gearnoise probe`), `gearnoise play`, the recorder
+//! (the bag's channel metadata and `metadata.yaml`) and replay all take their topics
+//! from here, so a replayed bag looks like a live one and a publisher never offers a QoS
+//! the node's reader does not match.
+
+use std::marker::PhantomData;
+
+use crate::messages::{
+    Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl, JointState, ParameterEvent,
+    RosMessage, ShaftState, StringMsg, SurfaceProfile, VibrationBlock,
+};
+
+/// One topic of the node: its default name (before remapping), its message type `M` and
+/// its QoS. A reader, writer or recorded channel made from it cannot pair a name with the
+/// wrong type or QoS.
+#[derive(Debug)]
+pub struct Topic<M> {
+    /// Default name, before `--ros-args` remaps.
+    pub default_name: &'static str,
+    /// QoS of the node's reader or writer (and of the matching publisher or recorder).
+    pub qos: TopicQos,
+    message: PhantomData<fn() -> M>,
+}
+
+impl<M> Topic<M> {
+    const fn new(default_name: &'static str, qos: TopicQos) -> Self {
+        Topic {
+            default_name,
+            qos,
+            message: PhantomData,
+        }
+    }
+}
+
+impl<M: RosMessage> Topic<M> {
+    /// The message type, `pkg/msg/Type`.
+    pub fn type_name(&self) -> String {
+        M::TYPE.ros2_name()
+    }
+}
+
+/// Shaft speed/torque input: best effort, so that both reliable and best-effort rig
+/// publishers match; 1000 samples absorb a 100 ms stall at 10 kHz.
+pub const SHAFT_STATE: Topic<ShaftState> = Topic::new(
+    "/drive/shaft_state",
+    TopicQos {
+        reliable: false,
+        transient_local: false,
+        depth: 1000,
+    },
+);
+/// `sensor_msgs/msg/JointState` input (the joint `node.joint_name`): QoS as the shaft
+/// state.
+pub const JOINT_STATES: Topic<JointState> = Topic::new("/joint_states", SHAFT_STATE.qos);
+/// Surface profile input: reliable and transient local, so a late-starting node gets the
+/// current profile (the publisher must be transient local too).
+pub const SURFACE_PROFILE: Topic<SurfaceProfile> = Topic::new(
+    "/gear/surface_profile",
+    TopicQos {
+        reliable: true,
+        transient_local: true,
+        depth: 1,
+    },
+);
+/// Vibration blocks output (100 per second by default): reliable, 1 s of history.
+pub const VIBRATION: Topic<VibrationBlock> = Topic::new(
+    "/gearnoise/vibration",
+    TopicQos {
+        reliable: true,
+        transient_local: false,
+        depth: 100,
+    },
+);
+/// Harmonic levels output (10 per second by default): reliable, 1 s of history.
+pub const HARMONICS: Topic<HarmonicSpl> = Topic::new(
+    "/gearnoise/harmonics",
+    TopicQos {
+        reliable: true,
+        transient_local: false,
+        depth: 10,
+    },
+);
+/// The live comparison's output (with `compare.measured_topic`): QoS as the harmonics.
+pub const COMPARISON: Topic<HarmonicComparison> =
+    Topic::new("/gearnoise/harmonic_comparison", HARMONICS.qos);
+/// Diagnostics output (about 1 per second): reliable.
+pub const DIAGNOSTICS: Topic<DiagnosticArray> = Topic::new(
+    "/diagnostics",
+    TopicQos {
+        reliable: true,
+        transient_local: false,
+        depth: 10,
+    },
+);
+/// `/clock` input when `use_sim_time` is true: best effort, only the latest matters.
+pub const CLOCK: Topic<Clock> = Topic::new(
+    "/clock",
+    TopicQos {
+        reliable: false,
+        transient_local: false,
+        depth: 10,
+    },
+);
+/// The node's live parameter changes (recorded, so that a replay applies them):
+/// reliable, volatile, 1000 deep (as ROS 2 nodes offer `/parameter_events`).
+pub const PARAMETER_EVENTS: Topic<ParameterEvent> = Topic::new(
+    "/parameter_events",
+    TopicQos {
+        reliable: true,
+        transient_local: false,
+        depth: 1000,
+    },
+);
+/// The recording's copy of the parameter set (`std_msgs/msg/String`, YAML; the bag's
+/// `gearnoise/parameters` metadata record in a message): reliable, transient local,
+/// depth 1 (one state, for late joiners, as a latched topic).
+pub const PARAMETERS: Topic<StringMsg> = Topic::new(
+    "/gearnoise/parameters",
+    TopicQos {
+        reliable: true,
+        transient_local: true,
+        depth: 1,
+    },
+);
+/// QoS of the measured accelerometer input of the live comparison (its name and type are
+/// the `compare.measured_*` parameters): best effort, so that both reliable and
+/// best-effort rig publishers match; 1000 samples absorb a 100 ms stall of a 10 kHz Imu
+/// stream.
+pub const MEASURED_QOS: TopicQos = SHAFT_STATE.qos;
 
 /// Names of every topic the node reads or writes (after remapping).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TopicNames {
-    /// `gearnoise_msgs/msg/ShaftState` input.
+    /// [`SHAFT_STATE`] input.
     pub shaft_state: String,
-    /// `sensor_msgs/msg/JointState` input (the joint `node.joint_name`).
+    /// [`JOINT_STATES`] input.
     pub joint_states: String,
-    /// `gearnoise_msgs/msg/SurfaceProfile` input (transient-local).
+    /// [`SURFACE_PROFILE`] input.
     pub surface_profile: String,
-    /// `gearnoise_msgs/msg/VibrationBlock` output.
+    /// [`VIBRATION`] output.
     pub vibration: String,
-    /// `gearnoise_msgs/msg/HarmonicSpl` output.
+    /// [`HARMONICS`] output.
     pub harmonics: String,
-    /// `gearnoise_msgs/msg/HarmonicComparison` output (with `compare.measured_topic`).
+    /// [`COMPARISON`] output.
     pub comparison: String,
-    /// `diagnostic_msgs/msg/DiagnosticArray` output.
+    /// [`DIAGNOSTICS`] output.
     pub diagnostics: String,
-    /// `rosgraph_msgs/msg/Clock` input when `use_sim_time` is true.
+    /// [`CLOCK`] input.
     pub clock: String,
-    /// `rcl_interfaces/msg/ParameterEvent`s of the node's live parameter
-    /// changes (recorded, so that a replay applies them).
+    /// [`PARAMETER_EVENTS`], recorded.
     pub parameter_events: String,
 }
 
 impl Default for TopicNames {
+    /// The default names of the table.
     fn default() -> Self {
         TopicNames {
-            shaft_state: "/drive/shaft_state".into(),
-            joint_states: "/joint_states".into(),
-            surface_profile: "/gear/surface_profile".into(),
-            vibration: "/gearnoise/vibration".into(),
-            harmonics: "/gearnoise/harmonics".into(),
-            comparison: "/gearnoise/harmonic_comparison".into(),
-            diagnostics: "/diagnostics".into(),
-            clock: "/clock".into(),
-            parameter_events: "/parameter_events".into(),
+            shaft_state: SHAFT_STATE.default_name.into(),
+            joint_states: JOINT_STATES.default_name.into(),
+            surface_profile: SURFACE_PROFILE.default_name.into(),
+            vibration: VIBRATION.default_name.into(),
+            harmonics: HARMONICS.default_name.into(),
+            comparison: COMPARISON.default_name.into(),
+            diagnostics: DIAGNOSTICS.default_name.into(),
+            clock: CLOCK.default_name.into(),
+            parameter_events: PARAMETER_EVENTS.default_name.into(),
+        }
+    }
+}
+
+impl TopicNames {
+    /// Every name passed through `f` (e.g. the `--ros-args` remaps).
+    pub fn map(&self, f: impl Fn(&str) -> String) -> TopicNames {
+        TopicNames {
+            shaft_state: f(&self.shaft_state),
+            joint_states: f(&self.joint_states),
+            surface_profile: f(&self.surface_profile),
+            vibration: f(&self.vibration),
+            harmonics: f(&self.harmonics),
+            comparison: f(&self.comparison),
+            diagnostics: f(&self.diagnostics),
+            clock: f(&self.clock),
+            parameter_events: f(&self.parameter_events),
         }
     }
 }
@@ -70,88 +214,5 @@ impl TopicQos {
             if self.reliable { 1 } else { 2 },
             if self.transient_local { 1 } else { 2 },
         )
-    }
-}
-
-/// Shaft speed/torque input: best effort, so that both reliable and
-/// best-effort rig publishers match; 1000 samples absorb a 100 ms stall at 10 kHz.
-pub fn shaft_state_qos() -> TopicQos {
-    TopicQos {
-        reliable: false,
-        transient_local: false,
-        depth: 1000,
-    }
-}
-
-/// `JointState` input: as the shaft state.
-pub fn joint_states_qos() -> TopicQos {
-    shaft_state_qos()
-}
-
-/// Surface profile input: reliable and transient local, so a late-starting
-/// node gets the current profile (the publisher must be transient local too).
-pub fn surface_profile_qos() -> TopicQos {
-    TopicQos {
-        reliable: true,
-        transient_local: true,
-        depth: 1,
-    }
-}
-
-/// Vibration blocks (100 per second by default): reliable, 1 s of history.
-pub fn vibration_qos() -> TopicQos {
-    TopicQos {
-        reliable: true,
-        transient_local: false,
-        depth: 100,
-    }
-}
-
-/// Harmonic levels (10 per second by default): reliable, 1 s of history.
-pub fn harmonics_qos() -> TopicQos {
-    TopicQos {
-        reliable: true,
-        transient_local: false,
-        depth: 10,
-    }
-}
-
-/// Measured accelerometer input of the live comparison: best effort, so that both
-/// reliable and best-effort rig publishers match; 1000 samples absorb a 100 ms stall of a
-/// 10 kHz Imu stream.
-pub fn measured_qos() -> TopicQos {
-    shaft_state_qos()
-}
-
-/// HarmonicComparison output: as HarmonicSpl.
-pub fn comparison_qos() -> TopicQos {
-    harmonics_qos()
-}
-
-/// Diagnostics (about 1 per second): reliable.
-pub fn diagnostics_qos() -> TopicQos {
-    TopicQos {
-        reliable: true,
-        transient_local: false,
-        depth: 10,
-    }
-}
-
-/// Parameter events: reliable, volatile, 1000 deep (as ROS 2 nodes offer
-/// `/parameter_events`).
-pub fn parameter_events_qos() -> TopicQos {
-    TopicQos {
-        reliable: true,
-        transient_local: false,
-        depth: 1000,
-    }
-}
-
-/// `/clock` in simulation: best effort, only the latest matters.
-pub fn clock_qos() -> TopicQos {
-    TopicQos {
-        reliable: false,
-        transient_local: false,
-        depth: 10,
     }
 }
