@@ -9,7 +9,8 @@ use ros2_client::dds::rustdds::mio1::event::Source;
 use ros2_client::{Node, Subscription};
 
 use super::topics::subscription;
-use crate::error::{Error, Result};
+use crate::config::choice::MeasuredType;
+use crate::error::Result;
 use crate::messages::{
     to_cdr_payload, AccelStamped, Float64MultiArray, Imu, RosMessage, Time, VibrationBlock,
 };
@@ -51,22 +52,13 @@ impl MeasuredSubscription {
     /// Subscribes to `name` with the type of `config`.
     pub fn new(node: &mut Node, name: &str, config: &CompareConfig) -> Result<Self> {
         let q = MEASURED_QOS;
-        Ok(match config.type_name.as_str() {
-            "sensor_msgs/msg/Imu" => Self::Imu(subscription(node, name, q)?),
-            "geometry_msgs/msg/AccelStamped" => Self::AccelStamped(subscription(node, name, q)?),
-            "std_msgs/msg/Float64MultiArray" => {
+        Ok(match config.measured_type {
+            MeasuredType::Imu => Self::Imu(subscription(node, name, q)?),
+            MeasuredType::AccelStamped => Self::AccelStamped(subscription(node, name, q)?),
+            MeasuredType::Float64MultiArray => {
                 Self::Float64MultiArray(subscription(node, name, q)?)
             }
-            "gearnoise_msgs/msg/VibrationBlock" => {
-                Self::VibrationBlock(subscription(node, name, q)?)
-            }
-            other => {
-                return Err(Error::invalid(
-                    "compare.measured_type",
-                    other,
-                    crate::config::registry::MEASURED_TYPES.join(" | "),
-                ))
-            }
+            MeasuredType::VibrationBlock => Self::VibrationBlock(subscription(node, name, q)?),
         })
     }
 

@@ -13,7 +13,7 @@ use crate::compare::blocks::samples_ns;
 use crate::compare::signal::{log_time_ns, BlockCount, FieldReader, Piece, Request, Sampling};
 use crate::compare::signal::{Scaling, StreamSpec};
 use crate::compare::{LiveComparison, G};
-use crate::config::choice::{AccelUnit, PredictedField};
+use crate::config::choice::{AccelUnit, MeasuredType, PredictedField};
 use crate::config::Params;
 use crate::error::{Error, Result};
 use crate::messages::{ros2msg_schema, HarmonicComparison, Header, Time};
@@ -41,7 +41,9 @@ pub struct Measured {
 pub struct CompareConfig {
     /// Measured topic (before remapping).
     pub topic: String,
-    /// Its type, `pkg/msg/Type` (one of the registry's `MEASURED_TYPES`).
+    /// Its type (`compare.measured_type`).
+    pub measured_type: MeasuredType,
+    /// Its type, `pkg/msg/Type` (the word of `measured_type`).
     pub type_name: String,
     /// The field reader (validated against the type).
     pub reader: FieldReader,
@@ -96,6 +98,7 @@ impl CompareConfig {
         };
         Ok(Some(CompareConfig {
             topic,
+            measured_type: c.measured_type,
             type_name,
             reader,
             channel,
