@@ -110,10 +110,10 @@ pub fn bench_replay(bag: &Path, config: &RecordedConfigArgs, peer: bool) -> crat
             b.grid_seconds * 1e3
         );
         // The grid sets both the accuracy and the speed (docs/recording.md).
+        let analysis = params.typed().analysis;
         println!(
             "grid: analysis.steps_per_cycle = {}, analysis.max_step_us = {}",
-            params.typed().analysis.steps_per_cycle,
-            params.typed().analysis.max_step_us
+            analysis.steps_per_cycle, analysis.max_step_us
         );
         if let Some((seconds, steps)) = peer_run {
             print_peer(

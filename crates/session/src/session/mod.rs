@@ -237,7 +237,6 @@ pub struct Session {
     /// Model time origin, ns: the first accepted drive stamp, floored to a second.
     /// Model times inside the pipeline are seconds since it (for precision).
     epoch_ns: Option<u64>,
-    started: bool,
     next_report_ns: u64,
     rejections: Vec<Rejected>,
     health: Health,
@@ -271,7 +270,6 @@ impl Session {
             pipeline,
             queue: VecDeque::new(),
             epoch_ns: None,
-            started: false,
             next_report_ns: 0,
             rejections: Vec::new(),
             health: Health {
@@ -302,9 +300,14 @@ impl Session {
         self.queue.push_back(r);
     }
 
+    /// Whether the block grid has started (at the first accepted drive input).
+    fn started(&self) -> bool {
+        self.pipeline.clock().started()
+    }
+
     /// End of the next block, node-clock ns (None before the first accepted drive input).
     pub fn next_due_ns(&self) -> Option<u64> {
-        let epoch = self.epoch_ns.filter(|_| self.started)?;
+        let epoch = self.epoch_ns.filter(|_| self.started())?;
         self.grid_ns(1, epoch)
     }
 
@@ -313,7 +316,7 @@ impl Session {
     pub fn advance_to(&mut self, now_ns: u64, mut sink: impl FnMut(Emitted)) {
         // Before the first accepted drive input there is no block grid: inputs
         // are applied one by one until one starts it.
-        while !self.started {
+        while !self.started() {
             let Some(r) = self.queue.pop_front() else {
                 return;
             };
@@ -397,7 +400,7 @@ impl Session {
         let mut h = self.health.clone();
         h.model_time_ns = self
             .epoch_ns
-            .filter(|_| self.started)
+            .filter(|_| self.started())
             .and_then(|e| self.grid_ns(0, e));
         h.measured = self.compare.as_ref().map(|c| c.stats().clone());
         h
@@ -495,7 +498,7 @@ impl Session {
     fn try_apply(&mut self, r: &Received) -> std::result::Result<(), InputRejection> {
         if let Input::Measured(m) = &r.input {
             // Judged (and counted) by the comparison; without one, not an input.
-            let epoch = self.epoch_ns.filter(|_| self.started);
+            let epoch = self.epoch_ns.filter(|_| self.started());
             if let Some(c) = self.compare.as_mut() {
                 c.measured(m, r.receive_ns, epoch);
             }
@@ -561,10 +564,10 @@ impl Session {
             speed_rpm,
             torque_nm,
         };
+        let was_started = self.started();
         match self.pipeline.push_drive(sample) {
             Ok(()) => {
-                if !self.started {
-                    self.started = true;
+                if !was_started {
                     self.next_report_ns = stamp + self.harmonics_period_ns();
                 }
                 Ok(())
