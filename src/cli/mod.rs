@@ -182,10 +182,6 @@ impl RecordedConfigArgs {
 /// Exit status of a process whose output pipe was closed (as if by SIGPIPE).
 const EXIT_BROKEN_PIPE: i32 = 128 + 13;
 
-/// `gearnoise … | head` closes stdout early. Rust ignores SIGPIPE, so the next
-/// print panics ("failed printing to stdout: Broken pipe"); exit quietly with
-/// the shell's SIGPIPE status instead, as Unix tools do. Every other panic
-/// keeps the default report.
 /// A range of levels, dB: `min-max`, or `min to max` when an end is −inf dB
 /// (zero pressure, docs/model.md §9), which a dash would make read as `--inf`.
 pub(crate) fn level_range(min: f64, max: f64) -> String {
@@ -196,6 +192,10 @@ pub(crate) fn level_range(min: f64, max: f64) -> String {
     }
 }
 
+/// `gearnoise … | head` closes stdout early. Rust ignores SIGPIPE, so the next
+/// print panics ("failed printing to stdout: Broken pipe"); exit quietly with
+/// the shell's SIGPIPE status instead, as Unix tools do. Every other panic
+/// keeps the default report.
 fn exit_quietly_on_broken_pipe() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
