@@ -61,7 +61,7 @@ fn bench(c: &mut Criterion) {
         let omega_eval = StageGrid::evaluation_speed(&system, omega);
         let grid = StageGrid::build(basis, 22.6, omega_eval, 256);
         group.bench_function(format!("table_from_grid_4875rpm/{name}"), |b| {
-            b.iter(|| black_box(CycleTable::from_grid(&grid, omega, true)))
+            b.iter(|| black_box(CycleTable::from_grid(&grid, omega)))
         });
         group.bench_function(format!("analyze_system/{name}"), |b| {
             b.iter(|| {

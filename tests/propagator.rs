@@ -320,7 +320,7 @@ fn held_blocks_below_the_table_speed_take_rk4() {
 fn node_maps(system: &GearSystem, omega: f64, omega_eval: f64) -> Vec<[f64; 10]> {
     let basis = Arc::new(ToothBasis::new(system));
     let grid = StageGrid::build(basis, 45.2, omega_eval, 256);
-    let table = CycleTable::from_grid(&grid, omega, false);
+    let table = CycleTable::from_grid(&grid, omega);
     (0..table.nodes())
         .flat_map(|s| (0..table.cols).map(move |j| (s, j)))
         .map(|(s, j)| *table.column(s, j))

@@ -14,6 +14,7 @@ pub mod simulator;
 mod simulator_table;
 pub mod stability;
 pub mod stage_grid;
+mod stage_outputs;
 pub mod system;
 pub mod tooth_basis;
 

@@ -247,8 +247,7 @@ pub fn periodic_steady_state(
 ) -> Result<PeriodicSolution> {
     check_operating_point(system, op, method)?;
     let omega = rpm_to_rad_per_s(op.speed_rpm);
-    let Some(table) =
-        CycleTable::build(system, omega, op.torque_nm, settings.steps_per_cycle, false)
+    let Some(table) = CycleTable::build(system, omega, op.torque_nm, settings.steps_per_cycle)
     else {
         return periodic_steady_state_rk4(system, op, cycles, settings, method);
     };

@@ -31,12 +31,6 @@ pub use super::tooth_basis::{BasisTerm, TablePoint, ToothBasis};
 /// Number of state entries (positions and rates).
 pub const N: usize = 2 * DOF;
 
-/// Rows of a dense-output block: two node states and two accelerations.
-pub const HERMITE_ROWS: usize = 2 * N + 2 * DOF;
-
-/// Rows of a node record: the state, z̈ leaving the node and z̈ arriving at it.
-pub const NODE_ROWS: usize = N + 2 * DOF;
-
 /// One-cycle propagator of a linear gear model at a fixed operating point.
 #[derive(Debug, Clone)]
 pub struct CycleTable {
@@ -51,17 +45,9 @@ pub struct CycleTable {
     basis: Arc<ToothBasis>,
     /// Columns of the augmented vector z = [x; 1; c].
     pub cols: usize,
-    /// Node maps of a table built without dense output, node-major: entry
-    /// (s, j) at `s·cols + j` is column j of the map to node s
-    /// (s = 0..=steps.len(); node s is the start of step s).
+    /// Node maps, node-major: entry (s, j) at `s·cols + j` is column j of
+    /// the map to node s (s = 0..=steps.len(); node s is the start of step s).
     maps: Vec<[f64; N]>,
-    /// Node records of a table built `dense` (which then keeps no `maps`),
-    /// node-major: entry (s, j) at `s·cols + j` is column j of the map
-    /// z → [x at node s, z̈ leaving it, z̈ arriving at it] (20 rows), so
-    /// the records of nodes s and s+1 give everything the cubic Hermite
-    /// interpolation inside step s needs (each node stored once: a third less
-    /// memory to write per build than per-step blocks).
-    hermite: Vec<[f64; NODE_ROWS]>,
     /// locate() buckets: `buckets[b]` is the step holding τ̄ = b / buckets.len().
     buckets: Vec<u32>,
 }
@@ -75,15 +61,13 @@ impl CycleTable {
     }
 
     /// Build the table of `system` at pinion speed Ω_p (rad/s) and torque T_p
-    /// (N·m) on the grid of `steps_per_cycle` steps per cycle besides events;
-    /// with `dense`, the blocks that dense output between nodes needs
-    /// ([`Self::hermite_at`]). `None` when [`Self::supports`] is false.
+    /// (N·m) on the grid of `steps_per_cycle` steps per cycle besides events.
+    /// `None` when [`Self::supports`] is false.
     pub fn build(
         system: &GearSystem,
         omega_p: f64,
         torque_nm: f64,
         steps_per_cycle: usize,
-        dense: bool,
     ) -> Option<Self> {
         if !Self::supports(system) {
             return None;
@@ -91,52 +75,32 @@ impl CycleTable {
         let basis = Arc::new(ToothBasis::new(system));
         let omega_eval = StageGrid::evaluation_speed(system, omega_p);
         let grid = StageGrid::build(basis, torque_nm, omega_eval, steps_per_cycle);
-        Some(Self::from_grid(&grid, omega_p, dense))
+        Some(Self::from_grid(&grid, omega_p))
     }
 
     /// Build the table at pinion speed Ω_p (rad/s) from the stage points of
     /// `grid` (its torque; evaluated at Ω_p, or speed-free).
-    pub fn from_grid(grid: &StageGrid, omega_p: f64, dense: bool) -> Self {
-        Self::from_grid_reusing(grid, omega_p, dense, None)
+    pub fn from_grid(grid: &StageGrid, omega_p: f64) -> Self {
+        Self::from_grid_reusing(grid, omega_p, None)
     }
 
     /// [`Self::from_grid`] writing into the storage of a table no longer
     /// needed (a fresh ~1 MB allocation per build costs as much again in
     /// page faults).
-    pub fn from_grid_reusing(
-        grid: &StageGrid,
-        omega_p: f64,
-        dense: bool,
-        recycled: Option<CycleTable>,
-    ) -> Self {
+    pub fn from_grid_reusing(grid: &StageGrid, omega_p: f64, recycled: Option<CycleTable>) -> Self {
         let mesh_frequency = grid.basis.base.mesh.pair.mesh_rate(omega_p);
         let steps = grid.steps.clone();
         let cols = N + grid.forced;
         let count = steps.len();
-        let (mut maps, mut hermite, mut buckets) = match recycled {
-            Some(t) => (t.maps, t.hermite, t.buckets),
+        let (mut maps, mut buckets) = match recycled {
+            Some(t) => (t.maps, t.buckets),
             None => Default::default(),
         };
         maps.clear();
-        hermite.clear();
         buckets.clear();
-        if dense {
-            hermite.reserve_exact((count + 1) * cols);
-        } else {
-            maps.reserve_exact((count + 1) * cols);
-        }
-        // (Node 0's records hold the identity [I | 0].)
-        step_columns(grid, omega_p, mesh_frequency, |records| {
-            if dense {
-                hermite.extend_from_slice(records);
-            } else {
-                maps.extend(records.iter().map(|b| {
-                    let mut x = [0.0; N];
-                    x.copy_from_slice(&b[..N]);
-                    x
-                }));
-            }
-        });
+        maps.reserve_exact((count + 1) * cols);
+        // (Node 0's states are the identity [I | 0].)
+        step_columns(grid, omega_p, mesh_frequency, &mut maps);
         // buckets[i]: the last step starting at or before τ̄ = i / b.
         let b = 4 * count;
         let mut idx = 0;
@@ -155,7 +119,6 @@ impl CycleTable {
             basis: Arc::clone(&grid.basis),
             cols,
             maps,
-            hermite,
             buckets,
         }
     }
@@ -191,43 +154,10 @@ impl CycleTable {
         c
     }
 
-    /// [x_s, x_{s+1}, z̈ at the start of step s, z̈ at its end] in the cycle
-    /// whose augmented vector is `z` (only for tables built `dense`).
-    #[inline]
-    pub fn hermite_at(&self, step: usize, z: &[f64]) -> [f64; HERMITE_ROWS] {
-        let (at, next) = (step * self.cols, (step + 1) * self.cols);
-        let here = &self.hermite[at..at + self.cols];
-        let there = &self.hermite[next..next + self.cols];
-        let mut out = [0.0; HERMITE_ROWS];
-        for ((a, b), &zj) in here.iter().zip(there).zip(z) {
-            let (x0, x1) = out.split_at_mut(N);
-            let (x1, acc) = x1.split_at_mut(N);
-            let (a0, a1) = acc.split_at_mut(DOF);
-            for (o, c) in x0.iter_mut().zip(&a[..N]) {
-                *o += c * zj;
-            }
-            for (o, c) in x1.iter_mut().zip(&b[..N]) {
-                *o += c * zj;
-            }
-            for (o, c) in a0.iter_mut().zip(&a[N..N + DOF]) {
-                *o += c * zj;
-            }
-            for (o, c) in a1.iter_mut().zip(&b[N + DOF..]) {
-                *o += c * zj;
-            }
-        }
-        out
-    }
-
     /// Column j of the map to node s.
     #[inline]
     pub fn column(&self, node: usize, j: usize) -> &[f64; N] {
-        if self.hermite.is_empty() {
-            return &self.maps[node * self.cols + j];
-        }
-        (&self.hermite[node * self.cols + j][..N])
-            .try_into()
-            .expect("N rows")
+        &self.maps[node * self.cols + j]
     }
 
     /// Number of nodes (steps + 1).
@@ -261,9 +191,10 @@ impl CycleTable {
     /// The state at node s of the cycle whose augmented vector is `z`.
     #[inline]
     pub fn state_at(&self, node: usize, z: &[f64]) -> [f64; N] {
+        let columns = &self.maps[node * self.cols..(node + 1) * self.cols];
         let mut x = [0.0; N];
-        for (j, &zj) in z.iter().enumerate().take(self.cols) {
-            for (xi, ci) in x.iter_mut().zip(self.column(node, j)) {
+        for (column, &zj) in columns.iter().zip(z) {
+            for (xi, ci) in x.iter_mut().zip(column) {
                 *xi += ci * zj;
             }
         }

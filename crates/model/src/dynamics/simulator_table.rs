@@ -3,33 +3,43 @@
 //!
 //! Within a block the state is known exactly (up to the RK4 discretisation of
 //! the table's grid) at every grid node of every cycle: the node state is
-//! `maps[s] · z_k`. An output sample at an arbitrary phase takes one short RK4
-//! step from the node before it, with coefficients evaluated at that step's
-//! start, middle and end (the end point, with ε and net Δh, also gives the
-//! outputs). The block start, at an arbitrary phase, is tied to the table by
-//! one short step to the next node and, mid-cycle, a 10×10 solve for the
-//! "virtual" start state of its cycle.
+//! `maps[s] · z_k`. An output sample at an arbitrary phase interpolates the
+//! states of the two nodes around it (cubic Hermite with their one-sided
+//! accelerations), and its outputs come from the rows of the table's stage
+//! grid at its phase ([`StageGrid::rows_at`]): no mesh evaluation per sample
+//! but ε and net Δh when reports are asked for. The block start, at an
+//! arbitrary phase, is tied to the table by one short RK4 step to the next
+//! node and, mid-cycle, a 10×10 solve for the "virtual" start state of its
+//! cycle.
 
 use std::sync::Arc;
 
 use nalgebra::{SMatrix, SVector};
 
 use super::coefficients::{dynamic_coefficients, mesh_coefficients};
-use super::equations::{motion, outputs, Outputs, State, DOF};
+use super::equations::{motion, outputs, Channel, Outputs, State, DOF};
 use super::propagator::{CycleTable, ToothBasis, N};
 use super::rk4::{rk4_step, StagePoint};
 use super::simulator::{BuildCounts, DriveRamp, SimState, Simulator};
 use super::stage_grid::StageGrid;
+use super::stage_outputs::outputs_from_rows;
+use super::system::GearSystem;
 use crate::gear::rpm_to_rad_per_s;
 
 /// Walks the nodes of a block at constant speed and torque.
 struct Walker<'s, 'a> {
     sim: &'s Simulator<'a>,
     table: &'s CycleTable,
+    /// The stage points the table was built from.
+    grid: &'s StageGrid,
     omega_p: f64,
     torque_nm: f64,
-    /// The block-start state, its phase, cycle and step.
+    /// Ω_p / Ω_eval: the factor on the grid's φ_ė forcing.
+    rate_scale: f64,
+    /// The block-start state, its phase, cycle and step, and the forced
+    /// entries (1, c_k) of its cycle's augmented vector.
     anchor: (State, f64, i64, usize),
+    anchor_weights: Vec<f64>,
     /// The first node (cycle, node) whose state the table gives.
     valid_from: (i64, usize),
     /// The cycle whose augmented vector `z` holds.
@@ -38,16 +48,25 @@ struct Walker<'s, 'a> {
 }
 
 impl<'s, 'a> Walker<'s, 'a> {
-    fn new(sim: &'s Simulator<'a>, table: &'s CycleTable, x0: State, phase0: f64) -> Self {
+    fn new(
+        sim: &'s Simulator<'a>,
+        table: &'s CycleTable,
+        grid: &'s StageGrid,
+        x0: State,
+        phase0: f64,
+    ) -> Self {
         let k0 = phase0.floor();
         let s0 = table.locate(phase0 - k0);
         let k0i = k0 as i64;
         let mut w = Walker {
             sim,
             table,
+            grid,
             omega_p: table.omega_p,
             torque_nm: table.torque_nm,
+            rate_scale: table.omega_p / grid.omega_eval,
             anchor: (x0, phase0, k0i, s0),
+            anchor_weights: table.augmented(&[0.0; N], k0i)[N..].to_vec(),
             valid_from: (k0i, s0),
             cycle: k0i,
             z: Vec::new(),
@@ -57,7 +76,7 @@ impl<'s, 'a> Walker<'s, 'a> {
             (s0, x0)
         } else {
             let to = k0 + table.node_phase(s0 + 1);
-            (s0 + 1, w.partial(&x0, phase0, to, k0, s0, None))
+            (s0 + 1, w.partial(&x0, phase0, to, k0, s0))
         };
         let last = table.nodes() - 1;
         if node == last {
@@ -87,16 +106,8 @@ impl<'s, 'a> Walker<'s, 'a> {
     }
 
     /// One RK4 step of `x` from phase `from` to `to`, both within step `step`
-    /// of cycle `base`; the end stage point is `end` or evaluated here.
-    fn partial(
-        &self,
-        x: &State,
-        from: f64,
-        to: f64,
-        base: f64,
-        step: usize,
-        end: Option<&StagePoint>,
-    ) -> State {
+    /// of cycle `base`.
+    fn partial(&self, x: &State, from: f64, to: f64, base: f64, step: usize) -> State {
         let st = &self.table.steps[step];
         let (lo, hi) = (base + st.seg_start, base + st.seg_end);
         let eps = 1e-9 * (hi - lo);
@@ -114,42 +125,10 @@ impl<'s, 'a> Walker<'s, 'a> {
         if h <= 0.0 {
             return *x;
         }
-        let p0 = dyn_point(from);
-        let p1 = dyn_point(0.5 * (from + to));
-        let own;
-        let p2 = match end {
-            Some(p) => p,
-            None => {
-                own = dyn_point(to);
-                &own
-            }
-        };
+        let (p0, p1, p2) = (dyn_point(from), dyn_point(0.5 * (from + to)), dyn_point(to));
         let mut cols = [*x];
-        rk4_step(self.sim.system, [&p0, &p1, p2], h, &mut cols, &[true]);
+        rk4_step(self.sim.system, [&p0, &p1, &p2], h, &mut cols, &[true]);
         cols[0]
-    }
-
-    /// The stage point at `phase` in step s of cycle k, with ε and net Δh
-    /// unless the simulator goes without reports.
-    #[inline]
-    fn output_point(&self, phase: f64, k: f64, s: usize) -> StagePoint {
-        let st = &self.table.steps[s];
-        let (lo, hi) = (k + st.seg_start, k + st.seg_end);
-        let eps = 1e-9 * (hi - lo);
-        let f = if self.sim.reports {
-            mesh_coefficients
-        } else {
-            dynamic_coefficients
-        };
-        StagePoint {
-            coeffs: f(
-                self.sim.system,
-                phase.clamp(lo + eps, hi - eps),
-                self.omega_p,
-                self.torque_nm,
-            ),
-            torque_nm: self.torque_nm,
-        }
     }
 
     /// Cycle k and step s of `phase`.
@@ -161,13 +140,14 @@ impl<'s, 'a> Walker<'s, 'a> {
         (k, self.table.locate(phase - k))
     }
 
-    /// The state at `phase` (≥ the block start) in step s of cycle k; `end` is
-    /// the stage point there if the caller has it.
-    fn state_at(&mut self, phase: f64, k: f64, s: usize, end: Option<&StagePoint>) -> State {
+    /// The state at `phase` (≥ the block start) in step s of cycle k, and
+    /// the forced entries (1, c_k) of its cycle's augmented vector.
+    fn state_at(&mut self, phase: f64, k: f64, s: usize) -> ([f64; N], &[f64]) {
         let ki = k as i64;
         if (ki, s) < self.valid_from {
             let (x0, phase0, k0, s0) = self.anchor;
-            return self.partial(&x0, phase0, phase, k0 as f64, s0, end);
+            let x = self.partial(&x0, phase0, phase, k0 as f64, s0).to_vec();
+            return (x, &self.anchor_weights);
         }
         let last = self.table.nodes() - 1;
         while self.cycle < ki {
@@ -176,49 +156,94 @@ impl<'s, 'a> Walker<'s, 'a> {
             self.z = self.table.augmented(&end, self.cycle);
         }
         // Cubic Hermite between the two nodes of the step, with the
-        // one-sided derivatives at each (exact node states and rates).
+        // one-sided accelerations at each (exact node states; z̈ from the
+        // step's own start and end stage points).
         let t = self.table;
         let st = &t.steps[s];
         let theta = ((phase - k - st.start) / (st.end - st.start)).clamp(0.0, 1.0);
         let h = (st.end - st.start) / t.mesh_frequency;
-        let b = t.hermite_at(s, &self.z);
-        let (x0, x1) = (&b[..N], &b[N..2 * N]);
-        let (a0, a1) = (&b[2 * N..2 * N + DOF], &b[2 * N + DOF..]);
+        let (x0, x1) = (t.state_at(s, &self.z), t.state_at(s + 1, &self.z));
+        let weights = &self.z[N..];
+        let a0 = self.grid.rows_at(s, 0.0, &x0, weights, self.rate_scale);
+        let a1 = self.grid.rows_at(s, 1.0, &x1, weights, self.rate_scale);
         let (t2, t3) = (theta * theta, theta * theta * theta);
         let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
         let h10 = (t3 - 2.0 * t2 + theta) * h;
         let h01 = -2.0 * t3 + 3.0 * t2;
         let h11 = (t3 - t2) * h;
-        let mut out = State::default();
+        let mut out = [0.0; N];
         for i in 0..DOF {
-            out.pos[i] = h00 * x0[i] + h10 * x0[DOF + i] + h01 * x1[i] + h11 * x1[DOF + i];
-            out.vel[i] = h00 * x0[DOF + i] + h10 * a0[i] + h01 * x1[DOF + i] + h11 * a1[i];
+            out[i] = h00 * x0[i] + h10 * x0[DOF + i] + h01 * x1[i] + h11 * x1[DOF + i];
+            out[DOF + i] = h00 * x0[DOF + i] + h10 * a0[i] + h01 * x1[DOF + i] + h11 * a1[i];
+        }
+        (out, weights)
+    }
+
+    /// The outputs at `phase` in step s of cycle k (with ε and net Δh
+    /// unless the simulator goes without reports).
+    fn outputs_at(&mut self, phase: f64, k: f64, s: usize) -> Outputs {
+        let (grid, rate_scale) = (self.grid, self.rate_scale);
+        let st = self.table.steps[s];
+        let theta = ((phase - k - st.start) / (st.end - st.start)).clamp(0.0, 1.0);
+        let (x, weights) = self.state_at(phase, k, s);
+        let (lo, hi) = (k + st.seg_start, k + st.seg_end);
+        let eps = 1e-9 * (hi - lo);
+        let inside = phase.clamp(lo + eps, hi - eps);
+        let mut out = if grid.smooth[s] {
+            let rows = grid.rows_at(s, theta, &x, weights, rate_scale);
+            outputs_from_rows(self.sim.system, &rows, &x)
+        } else {
+            // (The rows are not a polynomial here: evaluate the mesh.)
+            let c = dynamic_coefficients(self.sim.system, inside, self.omega_p, self.torque_nm);
+            let state = State::from_vec(&x);
+            let m = motion(self.sim.system, &c, &state, self.torque_nm, true);
+            outputs(self.sim.system, &c, &state, &m)
+        };
+        if self.sim.reports {
+            let c = mesh_coefficients(self.sim.system, inside, self.omega_p, self.torque_nm);
+            out[Channel::Dh as usize] = c.net_dh;
+            out[Channel::Ste as usize] = c.ste;
         }
         out
     }
 }
 
-/// Most steps per cycle a dense table may have (memory ≈ 320 B × steps ×
-/// columns; 8192 steps hold 11 columns in 29 MB); beyond, RK4 step by step.
+/// Most steps per cycle a table may have (memory ≈ 80 B × steps ×
+/// columns; 8192 steps hold 11 columns in 7 MB); beyond, RK4 step by step.
 pub(super) const MAX_TABLE_STEPS: usize = 8192;
 
+/// Steps per cycle of the table of `system` at pinion speed Ω_p (rad/s): the
+/// grid of the RK4 path, `steps_per_cycle`, refined by whole multiples so
+/// that no step is longer than `max_step_s` (s;
+/// [`super::simulator::MAX_STEP_SECONDS`] by default) at low speed; `None`
+/// beyond [`MAX_TABLE_STEPS`].
+pub(super) fn table_steps(
+    system: &GearSystem,
+    steps_per_cycle: usize,
+    max_step_s: f64,
+    omega_p: f64,
+) -> Option<usize> {
+    let f_m = system.mesh.pair.mesh_rate(omega_p);
+    let cap = (1.0 / (f_m * max_step_s)).ceil();
+    if !cap.is_finite() || cap > MAX_TABLE_STEPS as f64 {
+        return None;
+    }
+    // A multiple of the grid's steps per cycle, so that the stage points
+    // of one grid serve a range of low speeds.
+    let per = steps_per_cycle.max(1);
+    let steps = per * (cap as usize).div_ceil(per).max(1);
+    (steps <= MAX_TABLE_STEPS).then_some(steps)
+}
+
 impl Simulator<'_> {
-    /// Steps per cycle of the table at pinion speed Ω_p (rad/s): the grid of the
-    /// RK4 path, `steps_per_cycle`, refined by whole multiples so that no step
-    /// is longer than the simulator's longest step
-    /// ([`super::simulator::MAX_STEP_SECONDS`] by default) at low speed; `None` beyond
-    /// [`MAX_TABLE_STEPS`].
+    /// Steps per cycle of the table at pinion speed Ω_p (rad/s) (see [`table_steps`]).
     pub(super) fn table_steps(&self, omega_p: f64) -> Option<usize> {
-        let f_m = self.system.mesh.pair.mesh_rate(omega_p);
-        let cap = (1.0 / (f_m * self.max_step_seconds)).ceil();
-        if !cap.is_finite() || cap > MAX_TABLE_STEPS as f64 {
-            return None;
-        }
-        // A multiple of the grid's steps per cycle, so that the stage points
-        // of one grid serve a range of low speeds.
-        let per = self.steps_per_cycle.max(1);
-        let steps = per * (cap as usize).div_ceil(per).max(1);
-        (steps <= MAX_TABLE_STEPS).then_some(steps)
+        table_steps(
+            self.system,
+            self.steps_per_cycle,
+            self.max_step_seconds,
+            omega_p,
+        )
     }
 
     /// `build()` and the seconds it took on the caller's clock (0 without one).
@@ -256,53 +281,48 @@ impl Simulator<'_> {
         let torque = drive.torque_start_nm;
         // Taken out of the cache for the block (so a sink that re-enters the
         // simulator finds it empty instead of borrowed) and put back after.
-        let cached = self.table.take();
-        let table = match cached {
+        let steps = self
+            .table_steps(omega)
+            .expect("the caller checked the grid size");
+        let omega_eval = StageGrid::evaluation_speed(self.system, omega);
+        let grid = match self.stages.take() {
+            Some(g) if g.matches(torque, omega_eval, steps) => g,
+            _ => {
+                let (grid, seconds) = self.timed(|| {
+                    let basis = Arc::new(ToothBasis::new(self.system));
+                    Arc::new(StageGrid::build(basis, torque, omega_eval, steps))
+                });
+                self.count(|b| {
+                    b.stage_grids += 1;
+                    b.grid_seconds += seconds;
+                });
+                grid
+            }
+        };
+        let table = match self.table.take() {
             Some(t) if t.omega_p == omega && t.torque_nm == torque => t,
             recycled => {
-                let steps = self
-                    .table_steps(omega)
-                    .expect("the caller checked the grid size");
-                let omega_eval = StageGrid::evaluation_speed(self.system, omega);
-                let cached = self.stages.take();
-                let grid = match cached {
-                    Some(g) if g.matches(torque, omega_eval, steps) => g,
-                    _ => {
-                        let (grid, seconds) = self.timed(|| {
-                            let basis = Arc::new(ToothBasis::new(self.system));
-                            StageGrid::build(basis, torque, omega_eval, steps)
-                        });
-                        self.count(|b| {
-                            b.stage_grids += 1;
-                            b.grid_seconds += seconds;
-                        });
-                        grid
-                    }
-                };
                 let (table, seconds) =
-                    self.timed(|| CycleTable::from_grid_reusing(&grid, omega, true, recycled));
+                    self.timed(|| CycleTable::from_grid_reusing(&grid, omega, recycled));
                 self.count(|b| {
                     b.tables += 1;
                     b.table_seconds += seconds;
                 });
-                self.stages.replace(Some(grid));
                 table
             }
         };
-        let mut walker = Walker::new(self, &table, sim.state, sim.phase);
+        let mut walker = Walker::new(self, &table, &grid, sim.state, sim.phase);
         for j in 0..samples {
             let phase = law.phase(j as f64 * dt);
             let (k, s) = walker.locate(phase);
-            let p = walker.output_point(phase, k, s);
-            let x = walker.state_at(phase, k, s, Some(&p));
-            let m = motion(self.system, &p.coeffs, &x, p.torque_nm, true);
-            sink(phase, &outputs(self.system, &p.coeffs, &x, &m));
+            sink(phase, &walker.outputs_at(phase, k, s));
         }
         let end = law.phase(span);
         let (k, s) = walker.locate(end);
-        sim.state = walker.state_at(end, k, s, None);
+        sim.state = State::from_vec(&walker.state_at(end, k, s).0);
         sim.phase = end;
         sim.time += span;
+        self.stages.replace(Some(grid));
         self.table.replace(Some(table));
     }
 }

@@ -17,19 +17,31 @@
 use std::sync::Arc;
 
 use super::coefficients::MeshCoefficients;
-use super::equations::{motion, State, DOF, XI, X_G, X_P, Y_G, Y_P};
+use super::equations::{motion, Motion, State, DOF, XI, X_G, X_P, Y_G, Y_P};
 use super::grid::{cycle_events, period_steps, Step};
-use super::propagator::{N, NODE_ROWS};
+use super::propagator::N;
 use super::system::GearSystem;
 use super::tooth_basis::ToothBasis;
 
-/// The homogeneous part of z̈ at one stage point: z̈_r = α_r δ + β_r δ̇ + (bearings).
+/// Rows of a stage point: z̈_r (r < DOF), then the output quantities
+/// θ̈_p, θ̈_g (rad/s² per unit) and Σ N_i (N per unit) at [`THETA_P`],
+/// [`THETA_G`] and [`MESH_FORCE`]; all linear in δ, δ̇ and the forcing.
+pub(super) const ROWS: usize = DOF + 3;
+/// Row of θ̈_p.
+pub(super) const THETA_P: usize = DOF;
+/// Row of θ̈_g.
+pub(super) const THETA_G: usize = DOF + 1;
+/// Row of the mesh force Σ N_i.
+pub(super) const MESH_FORCE: usize = DOF + 2;
+
+/// The homogeneous part of every row at one stage point: z̈_r = α_r δ +
+/// β_r δ̇ + (bearings), and the output rows the same way (no bearing terms).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct MeshRows {
-    /// ∂z̈_r/∂δ, 1/s².
-    alpha: [f64; DOF],
-    /// ∂z̈_r/∂δ̇, 1/s.
-    beta: [f64; DOF],
+pub(super) struct MeshRows {
+    /// ∂row/∂δ (z̈: 1/s²).
+    pub(super) alpha: [f64; ROWS],
+    /// ∂row/∂δ̇ (z̈: 1/s).
+    pub(super) beta: [f64; ROWS],
 }
 
 /// Everything the column stepper needs at the stage points of one cycle's
@@ -50,29 +62,55 @@ pub struct StageGrid {
     /// Forced columns: the mesh-periodic one, then one per basis term.
     pub forced: usize,
     /// Bearing terms κ_r (1/s²) and γ_r (1/s).
-    kappa: [f64; DOF],
-    gamma: [f64; DOF],
+    pub(super) kappa: [f64; DOF],
+    pub(super) gamma: [f64; DOF],
     /// Per step: its start, middle and end stage points.
-    rows: Vec<[MeshRows; 3]>,
-    /// Forcing z̈ of every forced column at every stage point, m/s²: entry
-    /// ((3s + q)·forced + f)·2 + part, part 0 φ_e and part 1 φ_ė (at Ω_eval).
-    forcing: Vec<[f64; DOF]>,
+    pub(super) rows: Vec<[MeshRows; 3]>,
+    /// Forcing of every row of every forced column at every stage point
+    /// (z̈: m/s²): entry ((3s + q)·forced + f)·2 + part, part 0 φ_e and
+    /// part 1 φ_ė (at Ω_eval).
+    pub(super) forcing: Vec<[f64; ROWS]>,
+    /// Per step: the rows at its quarter and three-quarter points, which
+    /// only the dense output uses (with the three above they make the
+    /// quartic of [`StageGrid::rows_at`]), and their forcing, entry
+    /// ((2s + q)·forced + f)·2 + part.
+    pub(super) quarter_rows: Vec<[MeshRows; 2]>,
+    pub(super) quarter_forcing: Vec<[f64; ROWS]>,
+    /// Per step: whether that quartic reproduces the stage rows inside the
+    /// step (checked at one more point); where not (a coefficient with an
+    /// unbounded slope, as the Xu EHL friction where a pair enters), the
+    /// dense output evaluates the mesh at the sample instead.
+    pub(super) smooth: Vec<bool>,
 }
 
-/// z̈ with `coeffs` of the state whose only non-zero entry is `set`.
+/// Every row of a motion: z̈, θ̈_p, θ̈_g, Σ N.
+fn rows_of(m: &Motion) -> [f64; ROWS] {
+    let mut out = [0.0; ROWS];
+    out[..DOF].copy_from_slice(&m.acc);
+    out[THETA_P] = m.theta_acc_p;
+    out[THETA_G] = m.theta_acc_g;
+    out[MESH_FORCE] = m.mesh_force;
+    out
+}
+
+/// The rows with `coeffs` of the state whose only non-zero entry is `set`.
 fn unit_response(
     basis: &ToothBasis,
     coeffs: &MeshCoefficients,
     set: impl Fn(&mut State),
-) -> [f64; DOF] {
+) -> [f64; ROWS] {
     let mut x = State::default();
     set(&mut x);
-    motion(&basis.base, coeffs, &x, 0.0, false).acc
+    rows_of(&motion(&basis.base, coeffs, &x, 0.0, false))
 }
 
 /// The forcing z̈ at zero state of `coeffs` split into the part of e (with
 /// the torque `torque_nm`) and the part of ė.
-fn forcing_parts(basis: &ToothBasis, coeffs: &MeshCoefficients, torque_nm: f64) -> [[f64; DOF]; 2] {
+fn forcing_parts(
+    basis: &ToothBasis,
+    coeffs: &MeshCoefficients,
+    torque_nm: f64,
+) -> [[f64; ROWS]; 2] {
     let (mut of_e, mut of_rate) = (*coeffs, *coeffs);
     for (a, b) in of_e.pairs.iter_mut().zip(of_rate.pairs.iter_mut()) {
         a.e_rate = 0.0;
@@ -80,8 +118,8 @@ fn forcing_parts(basis: &ToothBasis, coeffs: &MeshCoefficients, torque_nm: f64) 
     }
     let zero = State::default();
     [
-        motion(&basis.base, &of_e, &zero, torque_nm, true).acc,
-        motion(&basis.base, &of_rate, &zero, 0.0, true).acc,
+        rows_of(&motion(&basis.base, &of_e, &zero, torque_nm, true)),
+        rows_of(&motion(&basis.base, &of_rate, &zero, 0.0, true)),
     ]
 }
 
@@ -129,10 +167,13 @@ impl StageGrid {
             gamma,
             rows: Vec::with_capacity(steps.len()),
             forcing: Vec::with_capacity(steps.len() * 3 * forced * 2),
+            quarter_rows: Vec::with_capacity(steps.len()),
+            quarter_forcing: Vec::with_capacity(steps.len() * 2 * forced * 2),
+            smooth: Vec::new(),
             steps_per_cycle,
             steps,
         };
-        let mut last: Option<(MeshRows, Vec<[f64; DOF]>)> = None;
+        let mut last: Option<(MeshRows, Vec<[f64; ROWS]>)> = None;
         for j in 0..grid.steps.len() {
             let step = grid.steps[j];
             let new_segment = j == 0 || step.seg_start == step.start;
@@ -150,12 +191,20 @@ impl StageGrid {
                 grid.forcing.extend(f);
             }
             grid.rows.push(rows);
+            let mut quarters = [MeshRows::default(); 2];
+            for (q, at) in [0.25, 0.75].into_iter().enumerate() {
+                let (r, f) = grid.stage(step.inside(step.start + at * (step.end - step.start)));
+                quarters[q] = r;
+                grid.quarter_forcing.extend(f);
+            }
+            grid.quarter_rows.push(quarters);
         }
+        grid.smooth = grid.check_smooth();
         grid
     }
 
     /// The homogeneous rows and the forcing parts at one phase.
-    fn stage(&self, phase: f64) -> (MeshRows, Vec<[f64; DOF]>) {
+    pub(super) fn stage(&self, phase: f64) -> (MeshRows, Vec<[f64; ROWS]>) {
         let basis = &self.basis;
         let p = basis.point(phase, self.omega_eval, self.torque_nm);
         let rows = MeshRows {
@@ -270,42 +319,34 @@ impl Oscillator {
         }
     }
 
-    /// Its entries of a node record [x, z̈ leaving, z̈ arriving] (the others
-    /// stay zero; z̈ is continuous here).
-    fn write(&self, record: &mut [f64; NODE_ROWS]) {
-        let r = self.row;
-        record[r] = self.z;
-        record[DOF + r] = self.rate;
-        record[N + r] = self.acc;
-        record[N + DOF + r] = self.acc;
+    /// Its entries of a node state (the others stay zero).
+    fn write(&self, state: &mut [f64; N]) {
+        state[self.row] = self.z;
+        state[DOF + self.row] = self.rate;
     }
 }
 
 /// RK4 on the grid of a [`StageGrid`] at pinion speed Ω_p, every column of
 /// z at once: the unit columns [I | 0] (the transition) and the forced
 /// columns [0 | 1] (the mesh-periodic response and one per basis term).
-/// At every node s = 0..=steps (node s is the start of step s), `record`
-/// gets per column j of z the node record [x at the node, z̈ leaving it (at
-/// the start of step s), z̈ arriving (at the end of step s − 1)]; the z̈ rows
-/// differ where a segment starts; the absent ones (leaving the last node,
-/// arriving at node 0) are not used.
+/// At every node s = 0..=steps (node s is the start of step s) the state of
+/// every column of z is appended to `maps`, node-major.
 pub(super) fn step_columns(
     grid: &StageGrid,
     omega_p: f64,
     mesh_frequency: f64,
-    mut record: impl FnMut(&[[f64; NODE_ROWS]]),
+    maps: &mut Vec<[f64; N]>,
 ) {
-    let record: &mut dyn FnMut(&[[f64; NODE_ROWS]]) = &mut record;
     let f = omega_p / grid.omega_eval;
     // Six unit columns of ξ, x_p, x_g and the forced ones, at most
     // 6 + 1 + 4 slots × 2 surfaces × 2 = 23.
     let full = 2 * DOF - Y_COLUMNS.len() + grid.forced;
     match full.next_multiple_of(4) {
-        8 => step_padded::<8>(grid, f, mesh_frequency, record),
-        12 => step_padded::<12>(grid, f, mesh_frequency, record),
-        16 => step_padded::<16>(grid, f, mesh_frequency, record),
-        20 => step_padded::<20>(grid, f, mesh_frequency, record),
-        24 => step_padded::<24>(grid, f, mesh_frequency, record),
+        8 => step_padded::<8>(grid, f, mesh_frequency, maps),
+        12 => step_padded::<12>(grid, f, mesh_frequency, maps),
+        16 => step_padded::<16>(grid, f, mesh_frequency, maps),
+        20 => step_padded::<20>(grid, f, mesh_frequency, maps),
+        24 => step_padded::<24>(grid, f, mesh_frequency, maps),
         _ => panic!("{full} columns: more basis terms than pair slots allow"),
     }
 }
@@ -316,7 +357,7 @@ fn step_padded<const C: usize>(
     grid: &StageGrid,
     rate_scale: f64,
     mesh_frequency: f64,
-    record: &mut dyn FnMut(&[[f64; NODE_ROWS]]),
+    maps: &mut Vec<[f64; N]>,
 ) {
     let forced = grid.forced;
     let cols = N + forced;
@@ -344,26 +385,22 @@ fn step_padded<const C: usize>(
             acc: Oscillator::acc_of(grid, row, z, rate),
         }
     });
-    // (The y columns' records are zero but for the entries they write.)
-    let mut records = vec![[0.0; NODE_ROWS]; cols];
     let mut phi = [[[0.0; C]; DOF]; 3];
     let mut a_end = [[0.0; C]; DOF];
-    let write = |records: &mut [[f64; NODE_ROWS]],
-                 x: &Columns<C>,
-                 leaving: &[Row<C>; DOF],
-                 arriving: &[Row<C>; DOF],
-                 ys: &[Oscillator; 4]| {
+    // Append the node's states: column full[i] from padded column i, the y
+    // columns from their oscillators (zero but for their own row).
+    let write = |maps: &mut Vec<[f64; N]>, x: &Columns<C>, ys: &[Oscillator; 4]| {
+        let base = maps.len();
+        maps.resize(base + cols, [0.0; N]);
+        let node = &mut maps[base..];
         for (i, &j) in full.iter().enumerate() {
-            let b = &mut records[j];
             for r in 0..DOF {
-                b[r] = x.pos[r][i];
-                b[DOF + r] = x.vel[r][i];
-                b[N + r] = leaving[r][i];
-                b[N + DOF + r] = arriving[r][i];
+                node[j][r] = x.pos[r][i];
+                node[j][DOF + r] = x.vel[r][i];
             }
         }
         for (y, &j) in ys.iter().zip(&Y_COLUMNS) {
-            y.write(&mut records[j]);
+            y.write(&mut node[j]);
         }
     };
     for s in 0..grid.steps.len() {
@@ -400,14 +437,12 @@ fn step_padded<const C: usize>(
                     x.vel[r][j] + h / 6.0 * (a1[r][j] + 2.0 * a2[r][j] + 2.0 * a3[r][j] + a4[r][j]);
             }
         }
-        write(&mut records, &x, &a1, &a_end, &ys);
-        record(&records);
+        write(maps, &x, &ys);
         a_end = column_acc(grid, &rows[2], &phi[2], &next.pos, &next.vel);
         for y in ys.iter_mut() {
             *y = y.step(grid, h);
         }
         x = next;
     }
-    write(&mut records, &x, &[[0.0; C]; DOF], &a_end, &ys);
-    record(&records);
+    write(maps, &x, &ys);
 }
