@@ -119,3 +119,7 @@
       sample_rate_hz: 0.0  # Hz
       delay_s: 0.0  # s
       predicted_field: accel_px  # accel_px | accel_py | accel_gx | accel_gy
+    live:
+      enabled: false
+      address: 127.0.0.1
+      port: 8765

@@ -8,7 +8,7 @@ use std::process::Command;
 
 /// The workspace's crates from the ground up (docs/architecture.md): a crate
 /// may depend only on crates of a lower layer. `core` is floor 1.
-const LAYERS: [(&str, u32); 12] = [
+const LAYERS: [(&str, u32); 13] = [
     ("gearnoise-core", 1),
     ("gearnoise-model", 2),
     ("gearnoise-recording", 2),
@@ -17,6 +17,7 @@ const LAYERS: [(&str, u32); 12] = [
     ("gearnoise-tables", 4),
     ("gearnoise-fixtures", 4),
     ("gearnoise-node", 4),
+    ("gearnoise-viewer", 4),
     ("gearnoise-commands", 5),
     ("gearnoise-probe", 5),
     ("gearnoise", 6),
@@ -186,7 +187,7 @@ fn resolved(package: &str) -> Vec<String> {
 #[test]
 fn the_lower_layers_build_without_dds_charts_or_cli() {
     let heavy = ["ros2-client", "rustdds", "plotters", "clap", "signal-hook"];
-    let cases: [(&str, &[&str]); 9] = [
+    let cases: [(&str, &[&str]); 10] = [
         ("gearnoise-core", &["mcap", "nalgebra"]),
         (
             "gearnoise-model",
@@ -201,6 +202,17 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
         ("gearnoise-fixtures", &[]),
         ("gearnoise-tables", &["gearnoise-fixtures"]),
         ("gearnoise-commands", &["gearnoise-fixtures"]),
+        // The live view: an edge beside the DDS node, which it does not know; no TLS.
+        (
+            "gearnoise-viewer",
+            &[
+                "gearnoise-node",
+                "gearnoise-fixtures",
+                "rustls",
+                "aws-lc-rs",
+                "tokio-rustls",
+            ],
+        ),
         // The Python extension links neither the DDS stack nor the application.
         ("gearnoise-python", &["gearnoise"]),
     ];
@@ -221,6 +233,8 @@ fn the_lower_layers_build_without_dds_charts_or_cli() {
     for absent in [
         "gearnoise-probe",
         "gearnoise-fixtures",
+        "gearnoise-viewer",
+        "foxglove",
         "plotters",
         "signal-hook",
     ] {

@@ -129,6 +129,10 @@ const NODE_NAMES: &[&str] = &[
     "compare.sample_rate_hz",
     "compare.delay_s",
     "compare.predicted_field",
+    // The live view, named by issue 17.
+    "live.enabled",
+    "live.address",
+    "live.port",
 ];
 
 #[test]

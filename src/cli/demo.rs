@@ -34,9 +34,13 @@ pub struct DemoArgs {
     /// ROS_LOCALHOST_ONLY=1).
     #[arg(long)]
     dds: bool,
-    /// With --dds: wait up to this long for a subscriber before starting, s.
+    /// With --dds: wait up to this long for a subscriber before starting; with
+    /// --live: for a first viewer's subscriptions, s.
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     wait: f64,
+    /// Also serve every topic to Foxglove, paced to real time (docs/live-view.md).
+    #[command(flatten)]
+    live: super::live::LiveArgs,
 }
 
 fn timestamp() -> String {
@@ -77,6 +81,8 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
         ));
     }
     crate::Error::check_in_range("--wait", args.wait, crate::ros::node::play::WAIT_RANGE)?;
+    // Before any directory is made: a port taken or an address not here fails first.
+    let view = super::live::start(&args.live.settings(&params)?)?;
     let rig = RunUp {
         duration_s: args.seconds,
         profile_change_s: args.seconds / 2.0,
@@ -92,12 +98,15 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
         }
         None => new_demo_dir(&timestamp())?,
     };
-    let mut recorder = SessionRecorder::create(&out, &params, &TopicNames::default(), None)?;
+    let tap = view.as_ref().map(|v| v.tap());
+    let mut recorder =
+        SessionRecorder::open(Some(&out), tap, &params, &TopicNames::default(), None)?;
     if args.inputs_only {
         for r in rig_inputs(&rig) {
             recorder.input(&r)?;
         }
         let bag = recorder.finish()?;
+        super::live::finish(view);
         println!(
             "bag: {} ({} input messages, no outputs)",
             bag.dir.display(),
@@ -118,17 +127,21 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
     } else {
         None
     };
+    super::live::wait_for_viewer(view.as_ref(), args.wait);
+    let paced = dds.is_some() || view.is_some();
     // SIGINT or SIGTERM end the run early with a finished bag, as the node does.
     let stop = super::node::stop_flag()?;
     let stopped = || stop.load(std::sync::atomic::Ordering::Relaxed);
     let start = Instant::now();
     let run = run_demo_until(&params, &rig, Some(&mut recorder), stopped, |e| {
-        if let Some(p) = dds.as_mut() {
+        if paced {
             // Real time: an output goes out when its block ends on the rig's clock.
             let due = Duration::from_nanos(e.at_ns.saturating_sub(DEMO_EPOCH_NS));
             if let Some(wait) = due.checked_sub(start.elapsed()) {
                 std::thread::sleep(wait);
             }
+        }
+        if let Some(p) = dds.as_mut() {
             p.publish(e);
         }
     })?;
@@ -137,6 +150,7 @@ pub fn run(args: &DemoArgs) -> crate::Result<()> {
     }
     let wall = start.elapsed().as_secs_f64();
     let bag = recorder.finish()?;
+    super::live::finish(view);
     if stopped() {
         println!(
             "interrupted after {:.1} s of wall time: bag {} finished ({} messages), no summary or plots",

@@ -7,6 +7,7 @@ mod bench_session;
 mod compare;
 mod demo;
 mod geometry;
+mod live;
 mod modes;
 mod node;
 mod params;

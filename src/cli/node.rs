@@ -21,6 +21,9 @@ pub struct NodeArgs {
     /// Record every input and output to this bag directory (sets `record.dir`).
     #[arg(long, value_name = "DIR")]
     record: Option<PathBuf>,
+    /// Also serve every topic the node records to Foxglove (docs/live-view.md).
+    #[command(flatten)]
+    live: super::live::LiveArgs,
 }
 
 #[derive(Debug, Args)]
@@ -33,9 +36,13 @@ pub struct PlayArgs {
     /// Publish /clock (rosgraph_msgs/msg/Clock) and keep the recorded stamps.
     #[arg(long)]
     clock: bool,
-    /// Wait up to this long for subscribers before playing, s, in [0, 600].
+    /// Wait up to this long for subscribers (and with --live a first viewer) before
+    /// playing, s, in [0, 600].
     #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     wait: f64,
+    /// Also serve the played messages to Foxglove (docs/live-view.md).
+    #[command(flatten)]
+    live: super::live::LiveArgs,
 }
 
 #[derive(Debug, Args)]
@@ -104,7 +111,11 @@ pub fn run_node(args: &NodeArgs, ros: &RosArgs) -> crate::Result<()> {
         ))?;
     }
     let env = DdsEnv::from_env()?;
-    let s = live::run(params, ros, env, stop_flag()?)?;
+    let view = super::live::start(&args.live.settings(&params)?)?;
+    let tap = view.as_ref().map(|v| v.tap());
+    let s = live::run(params, ros, env, stop_flag()?, tap);
+    super::live::finish(view);
+    let s = s?;
     eprintln!(
         "gearnoise node: stopped after {} blocks; {} inputs received, {} outputs published ({} failed)",
         s.blocks, s.received, s.published, s.publish_failures
@@ -126,7 +137,12 @@ pub fn run_play(args: &PlayArgs) -> crate::Result<()> {
         wait_s: args.wait,
         clock_topic: TopicNames::default().clock,
     };
-    let s = play(&args.input, &opts, DdsEnv::from_env()?, stop_flag()?)?;
+    let live = args.live.settings(&crate::config::ParamSet::nasa_glenn())?;
+    let view = super::live::start(&live)?;
+    let tap = view.as_ref().map(|v| v.tap());
+    let s = play(&args.input, &opts, DdsEnv::from_env()?, stop_flag()?, tap);
+    super::live::finish(view);
+    let s = s?;
     for (topic, n) in &s.published {
         println!("{topic}: {n} messages");
     }

@@ -23,14 +23,51 @@ pub struct ReplayArgs {
     /// report and harmonic (docs/parquet.md).
     #[arg(long, value_name = "FILE")]
     parquet: Option<PathBuf>,
+    /// Also serve every topic to Foxglove, paced to the recording's log times
+    /// (real time, or --rate) instead of as fast as possible (docs/live-view.md).
+    #[command(flatten)]
+    live: super::live::LiveArgs,
+    /// With --live: playback speed (2 = twice as fast), in [0.001, 1000].
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    rate: f64,
+    /// With --live: wait up to this long for a first viewer's subscriptions, s.
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    wait: f64,
+}
+
+/// Sleeps until log time `log_ns` is due at `rate` from the first one seen.
+fn pacer(rate: f64) -> impl FnMut(u64) {
+    let mut origin: Option<(u64, std::time::Instant)> = None;
+    move |log_ns| {
+        let (first, start) = *origin.get_or_insert((log_ns, std::time::Instant::now()));
+        let due =
+            std::time::Duration::from_secs_f64(log_ns.saturating_sub(first) as f64 * 1e-9 / rate);
+        if let Some(wait) = due.checked_sub(start.elapsed()) {
+            std::thread::sleep(wait);
+        }
+    }
 }
 
 pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
+    crate::Error::check_in_range("--rate", args.rate, crate::ros::node::play::RATE_RANGE)?;
+    crate::Error::check_in_range("--wait", args.wait, crate::ros::node::play::WAIT_RANGE)?;
+    // The live view's settings from the preset and --set over it (the recorded set
+    // is the replay's model, not where it is shown).
+    let view = super::live::start(&args.live.settings(&args.config.config.load()?)?)?;
+    let mut pace = pacer(args.rate);
+    let live = view.as_ref().map(|v| crate::session::replay::LiveReplay {
+        tap: v.tap(),
+        wait: std::time::Duration::from_secs_f64(args.wait),
+        pace: &mut pace,
+    });
     let mut progress = None::<Progress>;
     let run = super::warned(|w| {
-        commands::run(
+        commands::run_to(
             &args.input,
-            Some(&args.out),
+            commands::Targets {
+                out: Some(&args.out),
+                live,
+            },
             &args.config.sources(),
             args.parquet.is_some(),
             w,
@@ -48,6 +85,7 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
     if let Some(p) = progress {
         p.finish();
     }
+    super::live::finish(view);
     let report = &run.report;
     println!(
         "replayed {} input messages over {:.2} s of recording in {:.2} s ({:.0}× real time): \

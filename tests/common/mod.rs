@@ -5,6 +5,7 @@
 
 pub mod bags;
 pub mod cli;
+pub mod foxglove;
 pub mod netns;
 pub mod python;
 pub mod test_models;

@@ -27,11 +27,11 @@ pub const REQUIREMENTS: [&str; 9] = [
     "matplotlib==3.11.2",
 ];
 
-fn target_dir() -> PathBuf {
+pub fn target_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("target")
 }
 
-fn run(cmd: &mut Command, what: &str) {
+pub fn run(cmd: &mut Command, what: &str) {
     let out = cmd
         .output()
         .unwrap_or_else(|e| panic!("{what}: cannot start: {e}"));
@@ -45,10 +45,10 @@ fn run(cmd: &mut Command, what: &str) {
 }
 
 /// Cross-process lock: a directory created atomically, removed on drop.
-struct DirLock(PathBuf);
+pub struct DirLock(PathBuf);
 
 impl DirLock {
-    fn acquire(path: PathBuf) -> DirLock {
+    pub fn acquire(path: PathBuf) -> DirLock {
         let start = Instant::now();
         loop {
             match fs::create_dir(&path) {

@@ -8,7 +8,9 @@ use gearnoise_core::config::ParamSet;
 use gearnoise_core::error::Result;
 use gearnoise_messages::HarmonicSpl;
 use gearnoise_session::session::recorded_params::RecordSource;
-use gearnoise_session::session::replay::{open_for_replay, replay_timed, ReplayReport};
+use gearnoise_session::session::replay::{
+    open_for_replay, replay_with, LiveReplay, ReplayOptions, ReplayReport,
+};
 use gearnoise_session::session::Output;
 use gearnoise_tables::{replay_table, Provenance, RecordBatch};
 
@@ -54,17 +56,41 @@ pub fn run(
     before: impl FnOnce() -> Result<()>,
     progress: impl FnMut(u64, u64),
 ) -> Result<Replayed> {
+    let to = Targets { out, live: None };
+    run_to(input, to, sources, tabulate, warnings, before, progress)
+}
+
+/// Where a replay goes: a new bag, and a live view (paced).
+pub struct Targets<'a> {
+    pub out: Option<&'a Path>,
+    pub live: Option<LiveReplay<'a>>,
+}
+
+/// [`run`] into [`Targets`].
+pub fn run_to(
+    input: &Path,
+    to: Targets<'_>,
+    sources: &RecordedSources,
+    tabulate: bool,
+    warnings: &mut Vec<String>,
+    before: impl FnOnce() -> Result<()>,
+    progress: impl FnMut(u64, u64),
+) -> Result<Replayed> {
     let start = Instant::now();
     let reader = open_for_replay(input)?;
     let (params, recorded) = sources.load_for_open(&reader, input, warnings)?;
     before()?;
     let mut reports = Vec::new();
-    let report = replay_timed(
+    let options = ReplayOptions {
+        out: to.out,
+        clock: None,
+        live: to.live,
+    };
+    let report = replay_with(
         &reader,
         input,
-        out,
         &params,
-        None,
+        options,
         |e| {
             if let (true, Output::Harmonics(h)) = (tabulate, &e.output) {
                 reports.push(h.clone());

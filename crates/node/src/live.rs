@@ -16,13 +16,13 @@ use super::ros_args::RosArgs;
 use super::topics::{wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::config::ParamSet;
-use crate::diagnostics::{annotate, report, LoopStats};
+use crate::diagnostics::{annotate, annotate_live, report, LoopStats};
 use crate::error::{Error, Result};
 use crate::messages::{Clock, Time};
 use crate::recording::BagSummary;
 use crate::session::compare::{CompareConfig, MeasuredStats};
 use crate::session::parameter_events::live_changes;
-use crate::session::record::SessionRecorder;
+use crate::session::record::{RecordTap, SessionRecorder, TapStats};
 use crate::session::topics::TopicNames;
 use crate::session::{Emitted, Input, Received, Session, SessionSettings};
 
@@ -51,6 +51,8 @@ pub fn resolved_names(ros: &RosArgs) -> TopicNames {
 }
 
 /// Runs the node until `stop` is set (by SIGINT/SIGTERM), then finishes the recording.
+/// With `tap` (the live view) every recorded message goes there too, recording or not,
+/// and its counters are on `/diagnostics`.
 ///
 /// The steps: the session and the recording (no DDS yet, so a bad parameter or record
 /// directory fails before the node appears), the node with its parameter services, its
@@ -60,6 +62,7 @@ pub fn run(
     ros: &RosArgs,
     env: DdsEnv,
     stop: Arc<AtomicBool>,
+    tap: Option<Box<dyn RecordTap>>,
 ) -> Result<NodeSummary> {
     let typed = params.typed();
     let settings = SessionSettings::from_params(&typed)?;
@@ -72,7 +75,8 @@ pub fn run(
     let node_name = node_name(ros)?;
     let fqn = node_name.fully_qualified_name();
     session.set_node_name(Some(fqn.clone()));
-    let recorder = open_recorder(&params, &names, &fqn, compare.as_ref(), &measured_topic)?;
+    let measured = compare.as_ref().zip(measured_topic.as_deref());
+    let recorder = open_recorder(&params, &names, &fqn, measured, tap)?;
 
     let context = env.context()?;
     let (changes_tx, changes) = mpsc::channel::<ParamSet>();
@@ -137,25 +141,26 @@ fn node_name(ros: &RosArgs) -> Result<NodeName> {
     })
 }
 
-/// The session's recording when `record.dir` is set: the node's topics, `/clock` in sim
-/// time, and with a live comparison its output and the measured topic (`measured_topic`,
-/// remapped).
+/// The session's recording when `record.dir` is set (and its live view with `tap`):
+/// the node's topics, `/clock` in sim time, and with a live comparison its output and
+/// the measured topic (`measured`: the comparison and its remapped topic).
 fn open_recorder(
     params: &ParamSet,
     names: &TopicNames,
     fqn: &str,
-    compare: Option<&CompareConfig>,
-    measured_topic: &Option<String>,
+    measured: Option<(&CompareConfig, &str)>,
+    tap: Option<Box<dyn RecordTap>>,
 ) -> Result<Option<SessionRecorder>> {
     let typed = params.typed();
-    let Some(record_dir) = &typed.record.dir else {
+    if typed.record.dir.is_none() && tap.is_none() {
         return Ok(None);
-    };
-    let mut rec = SessionRecorder::create(record_dir, params, names, Some(fqn))?;
+    }
+    let dir = typed.record.dir.as_deref();
+    let mut rec = SessionRecorder::open(dir, tap, params, names, Some(fqn))?;
     if typed.use_sim_time {
         rec.add_clock(&names.clock)?;
     }
-    if let (Some(c), Some(topic)) = (compare, measured_topic) {
+    if let Some((c, topic)) = measured {
         rec.add_comparison(&names.comparison)?;
         rec.add_measured(topic, &c.type_name)?;
     }
@@ -171,6 +176,8 @@ struct Period {
     logged: u64,
     /// The measured stream's counters at the last report.
     measured_reported: MeasuredStats,
+    /// The live view's counters at the last report.
+    live_reported: TapStats,
 }
 
 impl Period {
@@ -180,6 +187,7 @@ impl Period {
             model_at_start: None,
             logged: 0,
             measured_reported: MeasuredStats::default(),
+            live_reported: TapStats::default(),
         }
     }
 }
@@ -399,6 +407,9 @@ impl Live {
         if let Some(measured) = &health.measured {
             annotate(&mut d, measured, &mut self.period.measured_reported);
         }
+        if let Some(live) = self.recorder.as_ref().and_then(|r| r.tap_stats()) {
+            annotate_live(&mut d, &live, &mut self.period.live_reported);
+        }
         let _ = self.writers.diagnostics.publish(d.clone());
         if let Some(rec) = self.recorder.as_mut() {
             let r = rec.diagnostics(&d, now);
@@ -415,7 +426,7 @@ impl Live {
         let mut summary = self.summary;
         summary.blocks = self.session.health().blocks;
         if let Some(rec) = self.recorder {
-            summary.recording = Some(rec.finish()?);
+            summary.recording = rec.close()?;
         }
         self.result.map(|()| summary)
     }

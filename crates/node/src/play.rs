@@ -9,6 +9,9 @@
 //! node's stamp-skew check passes). With `/clock`, stamps are kept and `/clock` carries the
 //! recorded time (first log time + elapsed × rate) every 10 ms of wall time, at each
 //! message's log time before it is sent, and for one second (recorded time) after the last.
+//!
+//! With a [`RecordTap`] (the live view), every message goes there too as published
+//! (restamped, re-encoded), logged at its stamp mapping of its log time.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -21,8 +24,11 @@ use ros2_client::{NodeName, NodeOptions, Publisher};
 use super::topics::{advertise, wait_for_discovery, wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::error::{Error, Result};
-use crate::messages::{from_cdr_payload, Clock, JointState, ShaftState, SurfaceProfile, Time};
-use crate::recording::BagReader;
+use crate::messages::{
+    from_cdr_payload, to_cdr_payload, Clock, JointState, ShaftState, SurfaceProfile, Time,
+};
+use crate::recording::{BagReader, TopicSpec};
+use crate::session::record::RecordTap;
 use crate::session::topics as table;
 use crate::session::InputKind;
 
@@ -95,12 +101,14 @@ impl Restamp {
     }
 }
 
-/// Plays the inputs of the bag `input` (a bag directory or `.mcap`) until done or `stop`.
+/// Plays the inputs of the bag `input` (a bag directory or `.mcap`) until done or `stop`,
+/// each message also to `tap` if given.
 pub fn play(
     input: &Path,
     opts: &PlayOptions,
     env: DdsEnv,
     stop: Arc<AtomicBool>,
+    mut tap: Option<Box<dyn RecordTap>>,
 ) -> Result<PlaySummary> {
     Error::check_in_range("--rate", opts.rate, RATE_RANGE)?;
     Error::check_in_range("--wait", opts.wait_s, WAIT_RANGE)?;
@@ -110,7 +118,7 @@ pub fn play(
     let mut node = context
         .new_node(name, NodeOptions::new().enable_rosout(false))
         .map_err(|e| Error::dds("creating the node", e))?;
-    let mut pubs: BTreeMap<String, Pub> = BTreeMap::new();
+    let mut pubs: BTreeMap<String, (Pub, usize)> = BTreeMap::new();
     for t in reader.topics() {
         // The input types as replay finds them (`pkg/msg/Type` or `pkg/Type`).
         let p = match InputKind::of_type(&t.type_name) {
@@ -127,7 +135,16 @@ pub fn play(
             // node under playback has its own parameters).
             Some(InputKind::Parameters) | None => continue,
         };
-        pubs.insert(t.topic.clone(), p);
+        if let Some(tap) = tap.as_mut() {
+            tap.topic(&TopicSpec {
+                topic: t.topic.clone(),
+                type_name: t.type_name.clone(),
+                schema_text: t.schema_text.clone(),
+                qos_profiles: t.qos_profiles.clone(),
+            });
+        }
+        let index = pubs.len();
+        pubs.insert(t.topic.clone(), (p, index));
     }
     if pubs.is_empty() {
         return Err(Error::recording(
@@ -147,17 +164,25 @@ pub fn play(
         None
     };
     let spinner = SpinnerThread::start(&mut node)?;
-    // Discovery: wait for the receivers (the first samples would be lost otherwise).
+    // Discovery: wait for the receivers (the first samples would be lost otherwise),
+    // and for a reader of the tap (a viewer) once it has the topics.
     let wait = Duration::from_secs_f64(opts.wait_s);
+    if let Some(t) = tap.as_ref() {
+        t.wait_for_reader(wait);
+    }
     wait_for_discovery(wait, Some(&stop), || {
-        pubs.values().all(|p| p.subscribers(&node) > 0)
+        pubs.values().all(|(p, _)| p.subscribers(&node) > 0)
     });
 
-    let result = send_all(&reader, input, opts, &pubs, clock_pub.as_ref(), &stop);
+    let ends = Ends {
+        clock: clock_pub.as_ref(),
+        tap: tap.as_deref_mut(),
+    };
+    let result = send_all(&reader, input, opts, &pubs, ends, &stop);
     let result = result.map(|mut s| {
         s.unheard = pubs
             .iter()
-            .filter(|(_, p)| p.subscribers(&node) == 0)
+            .filter(|(_, (p, _))| p.subscribers(&node) == 0)
             .map(|(t, _)| t.clone())
             .collect();
         s
@@ -166,14 +191,33 @@ pub fn play(
     result
 }
 
+/// Where [`send_all`] sends besides the inputs' publishers.
+struct Ends<'a> {
+    clock: Option<&'a Publisher<Clock>>,
+    tap: Option<&'a mut (dyn RecordTap + 'static)>,
+}
+
+/// A published message to the tap (if any): its CDR, logged at `log_ns`.
+fn tapped<T: serde::Serialize>(
+    tap: &mut Option<&mut (dyn RecordTap + 'static)>,
+    i: usize,
+    log_ns: u64,
+    v: &T,
+) {
+    if let (Some(t), Ok(payload)) = (tap.as_mut(), to_cdr_payload(v)) {
+        t.message(i, log_ns, payload);
+    }
+}
+
 fn send_all(
     reader: &BagReader,
     input: &Path,
     opts: &PlayOptions,
-    pubs: &BTreeMap<String, Pub>,
-    clock: Option<&Publisher<Clock>>,
+    pubs: &BTreeMap<String, (Pub, usize)>,
+    ends: Ends<'_>,
     stop: &AtomicBool,
 ) -> Result<PlaySummary> {
+    let Ends { clock, mut tap } = ends;
     let (start, wall0) = (Instant::now(), wall_ns());
     let mut t0: Option<u64> = None;
     let mut last_log = 0u64;
@@ -209,7 +253,7 @@ fn send_all(
     };
     for m in reader.messages() {
         let m = m?;
-        let Some(p) = pubs.get(&m.topic.topic) else {
+        let Some((p, index)) = pubs.get(&m.topic.topic) else {
             continue;
         };
         let t0 = *t0.get_or_insert(m.log_time);
@@ -225,6 +269,7 @@ fn send_all(
             rate: opts.rate,
         });
         let stamp = |t: Time| restamp.map_or(t, |r| r.apply(t));
+        let log_ns = stamp(Time::from_nanos(m.log_time as i64)).as_nanos().max(0) as u64;
         let bad = |e: crate::messages::RosError| {
             Error::recording(input, None, format!("topic {}: {e}", m.topic.topic))
         };
@@ -232,16 +277,19 @@ fn send_all(
             Pub::Shaft(p) => {
                 let mut v: ShaftState = from_cdr_payload(&m.data).map_err(bad)?;
                 v.header.stamp = stamp(v.header.stamp);
+                tapped(&mut tap, *index, log_ns, &v);
                 p.publish(v).is_ok()
             }
             Pub::Joint(p) => {
                 let mut v: JointState = from_cdr_payload(&m.data).map_err(bad)?;
                 v.header.stamp = stamp(v.header.stamp);
+                tapped(&mut tap, *index, log_ns, &v);
                 p.publish(v).is_ok()
             }
             Pub::Profile(p) => {
                 let mut v: SurfaceProfile = from_cdr_payload(&m.data).map_err(bad)?;
                 v.header.stamp = stamp(v.header.stamp);
+                tapped(&mut tap, *index, log_ns, &v);
                 p.publish(v).is_ok()
             }
         };

@@ -10,6 +10,7 @@ use crate::compare::short_number;
 use crate::compare::signal::RATE_FIELD;
 use crate::messages::{DiagnosticArray, DiagnosticStatus, Header, KeyValue, Time};
 use crate::session::compare::MeasuredStats;
+use crate::session::record::TapStats;
 use crate::session::{Health, Rejected};
 use crate::snippet::{snippet, MAX_NAME_BYTES, MAX_QUOTE_BYTES};
 
@@ -195,6 +196,28 @@ pub fn annotate(d: &mut DiagnosticArray, s: &MeasuredStats, reported: &mut Measu
         status.message = warnings.join("; ");
     }
     *reported = s.clone();
+}
+
+/// Adds the live view's counters `s` to the node's status in `d`; messages it dropped
+/// since the last report (`reported`: the counters then) raise an OK status to WARN.
+pub fn annotate_live(d: &mut DiagnosticArray, s: &TapStats, reported: &mut TapStats) {
+    let Some(status) = d.status.first_mut() else {
+        return;
+    };
+    status.values.extend([
+        KeyValue::new("live.forwarded_messages", s.forwarded),
+        KeyValue::new("live.dropped_messages", s.dropped),
+        KeyValue::new("live.clients", s.clients),
+        KeyValue::new("live.refused_connections", s.refused),
+    ]);
+    if s.dropped > reported.dropped && status.level == DiagnosticStatus::OK {
+        status.level = DiagnosticStatus::WARN;
+        status.message = format!(
+            "live view dropped {} message(s): its queue was full",
+            s.dropped - reported.dropped
+        );
+    }
+    *reported = *s;
 }
 
 #[cfg(test)]

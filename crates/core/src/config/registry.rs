@@ -310,6 +310,31 @@ const RECORD: &[ParamSpec] = &[
     ),
 ];
 
+/// The live view: a Foxglove WebSocket server beside the node (docs/live-view.md).
+const LIVE: &[ParamSpec] = &[
+    p(
+        "live.enabled",
+        "-",
+        Kind::Bool,
+        DefaultValue::Bool(false),
+        "serve the recorded topics to Foxglove over WebSocket (`--live [ADDR:]PORT` sets it)",
+    ),
+    p(
+        "live.address",
+        "-",
+        Kind::Text,
+        W("127.0.0.1"),
+        "address the live view listens on (an IP address or host name; loopback = nothing exposed beyond the machine, any other is warned about)",
+    ),
+    p(
+        "live.port",
+        "-",
+        Kind::Int { min: 1, max: 65535 },
+        I(8765),
+        "TCP port of the live view (ws://live.address:live.port)",
+    ),
+];
+
 /// Message types a measured stream of the live comparison may have.
 pub const MEASURED_TYPES: &[&str] = MeasuredType::WORDS;
 
@@ -344,6 +369,7 @@ pub fn all() -> impl Iterator<Item = &'static ParamSpec> {
         .chain(NODE.iter())
         .chain(RECORD.iter())
         .chain(COMPARE.iter())
+        .chain(LIVE.iter())
 }
 
 /// Look a parameter up by its dotted name.

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::compare::{CompareConfig, Measured};
-use super::record::SessionRecorder;
+use super::record::{RecordTap, SessionRecorder};
 use super::recorded_params::recorded_node;
 use super::topics::TopicNames;
 use super::{Emitted, Input, InputKind, Received, Session};
@@ -206,6 +206,48 @@ pub fn replay_timed(
     on_output: impl FnMut(&Emitted),
     progress: impl FnMut(u64, u64),
 ) -> Result<ReplayReport> {
+    let options = ReplayOptions {
+        out,
+        clock,
+        live: None,
+    };
+    replay_with(reader, input, params, options, on_output, progress)
+}
+
+/// A replay shown live: every message it records also goes to `tap` (the live
+/// view), which is given up to `wait` to find a reader once it has the topics, and
+/// `pace` is called with each input's receive time, ns, before the input is fed
+/// (where a paced replay waits: the session itself knows no clock).
+pub struct LiveReplay<'a> {
+    pub tap: Box<dyn RecordTap>,
+    pub wait: std::time::Duration,
+    pub pace: &'a mut dyn FnMut(u64),
+}
+
+/// Where a replay goes besides its outputs: a bag of its own, a benchmark's
+/// propagator-build clock, a live view.
+#[derive(Default)]
+pub struct ReplayOptions<'a> {
+    /// New bag directory for the inputs and the fresh outputs.
+    pub out: Option<&'a Path>,
+    pub clock: Option<BuildClock>,
+    pub live: Option<LiveReplay<'a>>,
+}
+
+/// [`replay_timed`] with [`ReplayOptions`].
+pub fn replay_with(
+    reader: &BagReader,
+    input: &Path,
+    params: &ParamSet,
+    options: ReplayOptions<'_>,
+    on_output: impl FnMut(&Emitted),
+    progress: impl FnMut(u64, u64),
+) -> Result<ReplayReport> {
+    let ReplayOptions { out, clock, live } = options;
+    let (tap, wait, pace) = match live {
+        Some(LiveReplay { tap, wait, pace }) => (Some(tap), wait, Some(pace)),
+        None => (None, std::time::Duration::ZERO, None),
+    };
     let names = names_of(reader);
     let node = recorded_node(reader);
     let compare = CompareConfig::from_params(&params.typed())?;
@@ -217,9 +259,9 @@ pub fn replay_timed(
     }
     // The recorded node's parameter changes apply as they did live.
     session.set_node_name(node.clone());
-    let mut recorder = out
-        .map(|dir| {
-            let mut rec = SessionRecorder::create(dir, params, &names, node.as_deref())?;
+    let mut recorder = (out.is_some() || tap.is_some())
+        .then(|| {
+            let mut rec = SessionRecorder::open(out, tap, params, &names, node.as_deref())?;
             if let Some(c) = &compare {
                 rec.add_comparison(&names.comparison)?;
                 let topic = measured.as_deref().unwrap_or(&c.topic);
@@ -228,21 +270,29 @@ pub fn replay_timed(
             Ok::<_, Error>(rec)
         })
         .transpose()?;
+    if let Some(rec) = recorder.as_ref().filter(|_| !wait.is_zero()) {
+        rec.wait_for_tap_reader(wait);
+    }
     // A replay that fails leaves no output bag behind (it would look
     // finished): the one it created is removed again.
+    let mut no_pace = |_: u64| {};
+    let sinks = Sinks {
+        recorder: recorder.as_mut(),
+        pace: pace.unwrap_or(&mut no_pace),
+    };
     let outcome = run_inputs(
         reader,
         input,
         measured.as_deref(),
         &mut session,
-        recorder.as_mut(),
+        sinks,
         on_output,
         progress,
     )
     .and_then(|run| {
         Ok((
             run,
-            recorder.take().map(SessionRecorder::finish).transpose()?,
+            recorder.take().map(SessionRecorder::close).transpose()?,
         ))
     });
     let (run, bag) = match outcome {
@@ -264,8 +314,14 @@ pub fn replay_timed(
         rejected: session.health().rejected,
         seconds: run.span.map_or(0.0, |(a, b)| (b - a) as f64 * 1e-9),
         builds: session.propagator_builds(),
-        bag,
+        bag: bag.flatten(),
     })
+}
+
+/// Where [`run_inputs`] hands what it feeds: the recorder, and the pacing.
+struct Sinks<'a, 'p> {
+    recorder: Option<&'a mut SessionRecorder>,
+    pace: &'p mut dyn FnMut(u64),
 }
 
 /// What [`run_inputs`] fed and got.
@@ -285,10 +341,11 @@ fn run_inputs(
     input: &Path,
     measured: Option<&str>,
     session: &mut Session,
-    recorder: Option<&mut SessionRecorder>,
+    sinks: Sinks<'_, '_>,
     mut on_output: impl FnMut(&Emitted),
     mut progress: impl FnMut(u64, u64),
 ) -> Result<Run> {
+    let Sinks { recorder, pace } = sinks;
     let total = reader.message_count();
     let mut inputs: BTreeMap<String, u64> = BTreeMap::new();
     let (mut blocks, mut harmonics, mut comparisons) = (0, 0, 0);
@@ -301,6 +358,7 @@ fn run_inputs(
             Ok(m) => m,
             Err(e) => return Some(Err(e)),
         };
+        pace(msg.log_time);
         if measured == Some(msg.topic.topic.as_str()) {
             *inputs.entry(msg.topic.topic.clone()).or_insert(0) += 1;
             // Read by the comparison's field reader when applied; recorded again

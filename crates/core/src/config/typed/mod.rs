@@ -20,7 +20,7 @@ pub use model::{
     FrictionParams, GearParams, InertiaParams, MeshParams, OperatingParams, StiffnessParams,
     SurfaceParams, TipReliefParams, UndulationParams,
 };
-pub use node::{CompareParams, NodeParams, RecordParams};
+pub use node::{CompareParams, LiveParams, NodeParams, RecordParams};
 
 use super::ParamSet;
 
@@ -43,6 +43,7 @@ pub struct Params {
     pub node: NodeParams,
     pub record: RecordParams,
     pub compare: CompareParams,
+    pub live: LiveParams,
 }
 
 impl Params {

@@ -1,5 +1,5 @@
-//! The node's parameter groups (`node`, `record`, `compare`): the block loop,
-//! recording and the live comparison (docs/node.md).
+//! The node's parameter groups (`node`, `record`, `compare`, `live`): the block loop,
+//! recording, the live comparison (docs/node.md) and the live view (docs/live-view.md).
 
 use std::path::PathBuf;
 
@@ -69,4 +69,16 @@ pub struct CompareParams {
     /// Delay removed from the measured stream, s (positive = measured later).
     pub delay_s: f64,
     pub predicted_field: PredictedField,
+}
+
+/// `live.*`: the live view (a Foxglove WebSocket server).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LiveParams {
+    /// Serve the recorded topics to Foxglove.
+    pub enabled: bool,
+    /// Address listened on (IP address or host name).
+    pub address: String,
+    /// TCP port.
+    pub port: u16,
 }
