@@ -282,3 +282,60 @@ fn live_is_checked_before_anything_runs() {
     );
     assert!(line.contains("live view"), "{line}");
 }
+
+/// Every panel id of a Foxglove layout tree (`layout`: an id or a split node).
+fn panel_ids(node: &serde_json::Value, out: &mut Vec<String>) {
+    match node {
+        serde_json::Value::String(id) => out.push(id.clone()),
+        serde_json::Value::Object(m) => {
+            for k in ["first", "second"] {
+                panel_ids(&m[k], out);
+            }
+        }
+        other => panic!("not a layout node: {other}"),
+    }
+}
+
+#[test]
+fn the_dashboard_layout_shows_topics_the_live_view_serves() {
+    use gearnoise::session::topics::TopicNames;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch-configs/foxglove-layout.json");
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let configs = layout["configById"].as_object().unwrap();
+    let mut ids = Vec::new();
+    panel_ids(&layout["layout"], &mut ids);
+    ids.sort();
+    let mut configured: Vec<String> = configs.keys().cloned().collect();
+    configured.sort();
+    assert_eq!(ids, configured, "panels in the tree vs configured");
+    let n = TopicNames::default();
+    // What the dashboard needs: SPL per harmonic and the latest report's
+    // levels (JSON twin), the accelerations, measured vs predicted, the diagnostics.
+    let served = [
+        n.vibration.clone(),
+        n.diagnostics.clone(),
+        format!("{}/json", n.harmonics),
+        format!("{}/json", n.comparison),
+        "/gearnoise/log".to_string(),
+    ];
+    let mut shown = Vec::new();
+    for c in configs.values() {
+        for p in c["paths"].as_array().into_iter().flatten() {
+            let path = p["value"].as_str().unwrap();
+            shown.push(path.split('.').next().unwrap().to_string());
+        }
+        if let Some(t) = c["topicToRender"].as_str() {
+            shown.push(t.to_string());
+        }
+    }
+    for t in &shown {
+        assert!(
+            served.contains(t),
+            "the layout shows {t}, which is not served"
+        );
+    }
+    for t in &served {
+        assert!(shown.contains(t), "the layout does not show {t}");
+    }
+}

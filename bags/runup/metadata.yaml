@@ -244,6 +244,9 @@ rosbag2_bagfile_information:
     gearnoise/parameters/inertia.gear.polar_inertia_kg_m2: '0.000371'
     gearnoise/parameters/inertia.pinion.mass_kg: '0.32'
     gearnoise/parameters/inertia.pinion.polar_inertia_kg_m2: '0.000371'
+    gearnoise/parameters/live.address: 127.0.0.1
+    gearnoise/parameters/live.enabled: 'false'
+    gearnoise/parameters/live.port: '8765'
     gearnoise/parameters/mesh.damping_ratio: '0.05'
     gearnoise/parameters/mesh.stiffness.double_to_single_ratio: '1.5'
     gearnoise/parameters/mesh.stiffness.mean_mn_per_m: '64.2'
