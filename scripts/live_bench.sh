@@ -28,14 +28,17 @@ ip netns add "$NS"
 ip -n "$NS" link set lo up
 ip -n "$NS" link set lo multicast on
 ip -n "$NS" route add 224.0.0.0/4 dev lo
-inns() { ip netns exec "$NS" env ROS_DISTRO=jazzy RUST_LOG=warn,rustdds=error "$@"; }
+ENV=(env ROS_DISTRO=jazzy RUST_LOG=warn,rustdds=error)
+inns() { ip netns exec "$NS" "${ENV[@]}" "$@"; }
 ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 hz=$(getconf CLK_TCK)
 
 for mode in without with; do
     live=()
     [ "$mode" = with ] && live=(--live 127.0.0.1:8765)
-    inns "$BIN" node "${live[@]}" --record "$OUT/bag-$mode" 2> "$OUT/node-$mode.err" &
+    # ip netns exec and env exec the node: $! is its pid.
+    ip netns exec "$NS" "${ENV[@]}" "$BIN" node "${live[@]}" --record "$OUT/bag-$mode" \
+        2> "$OUT/node-$mode.err" &
     node=$!
     sleep 2
     if [ "$mode" = with ]; then
@@ -49,7 +52,7 @@ for mode in without with; do
     kill -INT "$node"
     wait "$node" || true
     [ "$mode" = with ] && wait || true
-    blocks=$(grep -o 'stopped after [0-9]*' "$OUT/node-$mode.err" | grep -o '[0-9]*$')
+    blocks=$(grep -o 'stopped after [0-9]*' "$OUT/node-$mode.err" | grep -o '[0-9]*$' || echo 0)
     cpu_s=$(echo "($after - $before) / $hz" | bc -l)
     printf '%s viewer: node CPU %.2f s over the probe (%s blocks in the run): %.3f ms per block; %s\n' \
         "$mode" "$cpu_s" "$blocks" "$(echo "$cpu_s * 1000 / $blocks" | bc -l)" \
