@@ -14,7 +14,6 @@
 //!   `steps_per_cycle` and on every output sample time ([`Simulator::advance_rk4`]).
 
 use std::cell::{Cell, RefCell};
-use std::sync::Arc;
 
 use super::coefficients::{dynamic_coefficients, mesh_coefficients};
 use super::equations::{motion, outputs, Outputs, State};
@@ -137,7 +136,7 @@ pub const MAX_STEP_SECONDS: f64 = 5e-6;
 #[derive(Debug, Clone, Default)]
 pub struct PropagatorCache {
     table: Option<CycleTable>,
-    stages: Option<Arc<StageGrid>>,
+    stages: Option<StageGrid>,
     built: BuildCounts,
     clock: Option<BuildClock>,
 }
@@ -190,7 +189,7 @@ pub struct Simulator<'a> {
     /// points (pure functions of (Ω_p, T_p) and of (T_p, grid), so keeping
     /// them never changes results).
     pub(super) table: RefCell<Option<CycleTable>>,
-    pub(super) stages: RefCell<Option<Arc<StageGrid>>>,
+    pub(super) stages: RefCell<Option<StageGrid>>,
     pub(super) built: Cell<BuildCounts>,
     /// The caller's clock the builds are timed with, if any.
     pub(super) clock: Option<BuildClock>,

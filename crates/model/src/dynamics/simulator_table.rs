@@ -23,7 +23,6 @@ use super::rk4::{rk4_step, StagePoint};
 use super::simulator::{BuildCounts, DriveRamp, SimState, Simulator};
 use super::stage_grid::StageGrid;
 use super::stage_outputs::outputs_from_rows;
-use super::system::GearSystem;
 use crate::gear::rpm_to_rad_per_s;
 
 /// Walks the nodes of a block at constant speed and torque.
@@ -212,38 +211,23 @@ impl<'s, 'a> Walker<'s, 'a> {
 /// columns; 8192 steps hold 11 columns in 7 MB); beyond, RK4 step by step.
 pub(super) const MAX_TABLE_STEPS: usize = 8192;
 
-/// Steps per cycle of the table of `system` at pinion speed Ω_p (rad/s): the
-/// grid of the RK4 path, `steps_per_cycle`, refined by whole multiples so
-/// that no step is longer than `max_step_s` (s;
-/// [`super::simulator::MAX_STEP_SECONDS`] by default) at low speed; `None`
-/// beyond [`MAX_TABLE_STEPS`].
-pub(super) fn table_steps(
-    system: &GearSystem,
-    steps_per_cycle: usize,
-    max_step_s: f64,
-    omega_p: f64,
-) -> Option<usize> {
-    let f_m = system.mesh.pair.mesh_rate(omega_p);
-    let cap = (1.0 / (f_m * max_step_s)).ceil();
-    if !cap.is_finite() || cap > MAX_TABLE_STEPS as f64 {
-        return None;
-    }
-    // A multiple of the grid's steps per cycle, so that the stage points
-    // of one grid serve a range of low speeds.
-    let per = steps_per_cycle.max(1);
-    let steps = per * (cap as usize).div_ceil(per).max(1);
-    (steps <= MAX_TABLE_STEPS).then_some(steps)
-}
-
 impl Simulator<'_> {
-    /// Steps per cycle of the table at pinion speed Ω_p (rad/s) (see [`table_steps`]).
+    /// Steps per cycle of the table at pinion speed Ω_p (rad/s): the grid of the
+    /// RK4 path, `steps_per_cycle`, refined by whole multiples so that no step
+    /// is longer than the simulator's longest step
+    /// ([`super::simulator::MAX_STEP_SECONDS`] by default) at low speed; `None`
+    /// beyond [`MAX_TABLE_STEPS`].
     pub(super) fn table_steps(&self, omega_p: f64) -> Option<usize> {
-        table_steps(
-            self.system,
-            self.steps_per_cycle,
-            self.max_step_seconds,
-            omega_p,
-        )
+        let f_m = self.system.mesh.pair.mesh_rate(omega_p);
+        let cap = (1.0 / (f_m * self.max_step_seconds)).ceil();
+        if !cap.is_finite() || cap > MAX_TABLE_STEPS as f64 {
+            return None;
+        }
+        // A multiple of the grid's steps per cycle, so that the stage points
+        // of one grid serve a range of low speeds.
+        let per = self.steps_per_cycle.max(1);
+        let steps = per * (cap as usize).div_ceil(per).max(1);
+        (steps <= MAX_TABLE_STEPS).then_some(steps)
     }
 
     /// `build()` and the seconds it took on the caller's clock (0 without one).
@@ -290,7 +274,7 @@ impl Simulator<'_> {
             _ => {
                 let (grid, seconds) = self.timed(|| {
                     let basis = Arc::new(ToothBasis::new(self.system));
-                    Arc::new(StageGrid::build(basis, torque, omega_eval, steps))
+                    StageGrid::build(basis, torque, omega_eval, steps)
                 });
                 self.count(|b| {
                     b.stage_grids += 1;

@@ -54,23 +54,31 @@ fn lagrange_quarters(theta: f64) -> [f64; 5] {
 const MISFIT: f64 = 1e-7;
 
 impl StageGrid {
+    /// The stored rows of point i of step s (i: 0 start, 1 quarter, 2
+    /// middle, 3 three-quarter, 4 end) and its forcing parts (φ_e, φ_ė per
+    /// forced column).
+    #[inline(always)]
+    fn stored(&self, s: usize, i: usize) -> (&MeshRows, &[[f64; ROWS]]) {
+        let parts = 2 * self.forced;
+        let (rows, forcing, first) = match i {
+            1 | 3 => (
+                &self.quarter_rows[s][i / 2],
+                &self.quarter_forcing,
+                (2 * s + i / 2) * parts,
+            ),
+            _ => (&self.rows[s][i / 2], &self.forcing, (3 * s + i / 2) * parts),
+        };
+        (rows, &forcing[first..first + parts])
+    }
+
     /// The quartic's rows and forcing at fraction θ of step s, entry by entry
     /// (the homogeneous rows, then the forcing parts as stored).
     fn interpolated(&self, s: usize, theta: f64) -> Vec<[f64; ROWS]> {
         let parts = 2 * self.forced;
         let mut out = vec![[0.0; ROWS]; 2 + parts];
         for (i, li) in lagrange_quarters(theta).into_iter().enumerate() {
-            let (rows, forcing, first) = match i {
-                1 | 3 => (
-                    &self.quarter_rows[s][i / 2],
-                    &self.quarter_forcing,
-                    (2 * s + i / 2) * parts,
-                ),
-                _ => (&self.rows[s][i / 2], &self.forcing, (3 * s + i / 2) * parts),
-            };
-            let sources = [&rows.alpha, &rows.beta]
-                .into_iter()
-                .chain(&forcing[first..first + parts]);
+            let (rows, forcing) = self.stored(s, i);
+            let sources = [&rows.alpha, &rows.beta].into_iter().chain(forcing);
             for (o, src) in out.iter_mut().zip(sources) {
                 for r in 0..ROWS {
                     o[r] += li * src[r];
@@ -85,9 +93,9 @@ impl StageGrid {
     pub(super) fn check_smooth(&self) -> Vec<bool> {
         let parts = 2 * self.forced;
         let mut scale = vec![[0.0_f64; ROWS]; 2 + parts];
-        for (s, rows) in self.rows.iter().enumerate() {
-            for (q, r) in rows.iter().enumerate() {
-                let forcing = &self.forcing[(3 * s + q) * parts..(3 * s + q + 1) * parts];
+        for s in 0..self.steps.len() {
+            for i in [0, 2, 4] {
+                let (r, forcing) = self.stored(s, i);
                 let sources = [&r.alpha, &r.beta].into_iter().chain(forcing);
                 for (sc, src) in scale.iter_mut().zip(sources) {
                     for i in 0..ROWS {
@@ -124,21 +132,10 @@ impl StageGrid {
         weights: &[f64],
         rate_scale: f64,
     ) -> (&MeshRows, [f64; ROWS]) {
-        let (rows, forcing, first) = match i {
-            1 | 3 => (
-                &self.quarter_rows[s][i / 2],
-                &self.quarter_forcing,
-                (2 * s + i / 2) * self.forced * 2,
-            ),
-            _ => (
-                &self.rows[s][i / 2],
-                &self.forcing,
-                (3 * s + i / 2) * self.forced * 2,
-            ),
-        };
+        let (rows, forcing) = self.stored(s, i);
         let mut phi = [0.0; ROWS];
-        for (f, &w) in weights.iter().enumerate().take(self.forced) {
-            let (e, rate) = (&forcing[first + 2 * f], &forcing[first + 2 * f + 1]);
+        for (parts, &w) in forcing.chunks_exact(2).zip(weights) {
+            let (e, rate) = (&parts[0], &parts[1]);
             for r in 0..ROWS {
                 phi[r] += w * (e[r] + rate_scale * rate[r]);
             }
