@@ -48,23 +48,38 @@ def main():
     a = p.parse_args()
     bags = build(os.path.join(a.out, "bags"), a.bags, a.seconds)
     print(f"{len(bags)} bags of {a.seconds} s ({size_of(os.path.join(a.out, 'bags'))} bytes of MCAP)")
-    rates = {}
-    for workers in (1, 2):
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          host="127.0.0.1", dashboard_address=None) as cluster, Client(cluster) as client:
-            client.run(lambda: __import__("gearnoise").__version__)  # import on every worker first
-            runs = []
-            for r in range(a.repeat):
+    # Both clusters stay up and the runs alternate 1, 2, 1, 2, ...: this VM's speed drifts
+    # by tens of percent within minutes, so sequential blocks of runs would measure the
+    # drift. The figure is the median of the per-round ratios.
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as one, \
+         LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as two, \
+         Client(one) as c1, Client(two) as c2:
+        clients = {1: c1, 2: c2}
+        for c in clients.values():
+            c.run(lambda: __import__("gearnoise").__version__)  # import on every worker first
+        walls = {1: [], 2: []}
+        busy = {1: [], 2: []}  # sum of the tasks' own seconds per run
+        for r in range(a.repeat):
+            for workers, client in clients.items():
                 out = os.path.join(a.out, f"results-{workers}-{r}")
                 shutil.rmtree(out, ignore_errors=True)
                 start = time.perf_counter()
                 summary = fleet.compare(bags, synthetic.MEASURED, client=client, out=out, progress=False)
-                runs.append(time.perf_counter() - start)
+                walls[workers].append(time.perf_counter() - start)
+                busy[workers].append(sum(summary.column("seconds").to_pylist()))
                 assert summary.column("status").to_pylist() == ["ok"] * len(bags)
-            wall = sorted(runs)[len(runs) // 2]
-            rates[workers] = len(bags) / wall
-            print(f"{workers} worker(s): runs {', '.join(f'{w:.2f}' for w in runs)} s; "
-                  f"median {wall:.2f} s = {rates[workers]:.2f} bags/s")
+    rates = {}
+    for workers, runs in walls.items():
+        wall = sorted(runs)[len(runs) // 2]
+        rates[workers] = len(bags) / wall
+        print(f"{workers} worker(s): runs {', '.join(f'{w:.2f}' for w in runs)} s; "
+              f"median {wall:.2f} s = {rates[workers]:.2f} bags/s; "
+              f"task seconds per bag {sorted(busy[workers])[len(runs) // 2] / len(bags):.3f} s")
+    ratios = sorted(w1 / w2 for w1, w2 in zip(walls[1], walls[2]))
+    print(f"per-round ratios: {', '.join(f'{x:.2f}' for x in ratios)}; "
+          f"median {ratios[len(ratios) // 2]:.2f}x")
     print(f"scaling 1 -> 2 workers: {rates[2] / rates[1]:.2f}x")
     dataset = size_of(os.path.join(a.out, "results-2-0"))
     hours = len(bags) * a.seconds / 3600.0
