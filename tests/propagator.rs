@@ -28,6 +28,20 @@ const RANDOM: &[&str] = &[
     "undulation.pinion.amplitude_um=1.0",
 ];
 
+/// The configurations every transient path is checked on.
+const CASES: &[(&str, &[&str])] = &[
+    ("reference", &[]),
+    ("random_phase", RANDOM),
+    (
+        "1dof sinusoidal",
+        &[
+            "analysis.model=1dof-ltv",
+            "undulation.pinion.kind=sinusoidal",
+        ],
+    ),
+    ("tip relief", &["gear.tip_relief.amount_um=10"]),
+];
+
 fn steady(p: &ParamSet, method: Method, rk4: bool) -> PeriodicSolution {
     let system = GearSystem::from_params(&p.typed()).unwrap();
     let cycles = if system.mesh.pinion_surface.is_uniform() && system.mesh.gear_surface.is_uniform()
@@ -168,18 +182,7 @@ fn propagator_transient_matches_rk4_with_speed_changes_between_blocks() {
         .zip([22.6, 22.6, 22.6, 30.0, 30.0])
         .map(|(&rpm, t)| DriveRamp::constant(rpm, t))
         .collect();
-    for (name, sets) in [
-        ("reference", &[][..]),
-        ("random_phase", RANDOM),
-        (
-            "1dof sinusoidal",
-            &[
-                "analysis.model=1dof-ltv",
-                "undulation.pinion.kind=sinusoidal",
-            ][..],
-        ),
-        ("tip relief", &["gear.tip_relief.amount_um=10"][..]),
-    ] {
+    for &(name, sets) in CASES {
         let d = transient_difference(&params(sets), &blocks, 512, 256);
         eprintln!("{name}: {d:.2e}");
         assert!(d < 1e-6, "{name}: {d}");
@@ -405,4 +408,80 @@ fn without_reports_only_eps_and_net_dh_are_left_out() {
         }
         assert!(full.iter().any(|y| y[Channel::Ste as usize] != 0.0));
     }
+}
+
+/// Speed ramps at constant torque, within and across blocks, up and down.
+fn speed_ramps() -> Vec<DriveRamp> {
+    [
+        (2000.0, 2100.0),
+        (2100.0, 2300.0),
+        (2300.0, 2200.0),
+        (2200.0, 4875.0),
+    ]
+    .iter()
+    .map(|&(a, b)| DriveRamp {
+        speed_start_rpm: a,
+        speed_end_rpm: b,
+        torque_start_nm: 45.2,
+        torque_end_nm: 45.2,
+    })
+    .collect()
+}
+
+#[test]
+fn speed_ramps_in_the_mesh_phase_match_rk4_in_time() {
+    // `advance` steps a ramp in Φ on the stage grid (no mesh evaluation);
+    // `advance_rk4` steps it in time, evaluating the mesh at every stage.
+    let coulomb: &[(&str, &[&str])] = &[("coulomb", &["friction.model=coulomb"])];
+    for &(name, sets) in CASES.iter().chain(coulomb) {
+        let d = transient_difference(&params(sets), &speed_ramps(), 512, 1024);
+        eprintln!("{name}: {d:.2e}");
+        assert!(d < 1e-6, "{name}: {d}");
+    }
+}
+
+#[test]
+fn the_phase_stepper_error_falls_with_the_fourth_power_of_the_step() {
+    let system = GearSystem::from_params(&params(RANDOM).typed()).unwrap();
+    let run = |steps: usize, max_step_us: f64, rk4: bool| {
+        let sim = Simulator::new(&system, steps).with_max_step(max_step_us * 1e-6);
+        let mut s = SimState::default();
+        let mut out = Vec::new();
+        for b in &speed_ramps() {
+            if rk4 {
+                sim.advance_rk4(&mut s, b, 1.0 / 51_200.0, 512, |_, y| out.push(*y));
+            } else {
+                sim.advance(&mut s, b, 1.0 / 51_200.0, 512, |y| out.push(*y));
+            }
+        }
+        out
+    };
+    // The reference: the other method, converged.
+    let reference = run(2048, 0.5, true);
+    let error = |out: &[[f64; CHANNELS]]| {
+        let mut worst = 0.0_f64;
+        for ch in ALL_CHANNELS {
+            let c = ch as usize;
+            let rms = (reference.iter().map(|y| y[c] * y[c]).sum::<f64>() / reference.len() as f64)
+                .sqrt();
+            if rms < 1e-30 {
+                continue;
+            }
+            let diff = out
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a[c] - b[c]).abs())
+                .fold(0.0, f64::max);
+            worst = worst.max(diff / rms);
+        }
+        worst
+    };
+    let (coarse, fine) = (error(&run(64, 16.0, false)), error(&run(128, 8.0, false)));
+    let order = (coarse / fine).log2();
+    eprintln!("errors {coarse:.3e} (h) and {fine:.3e} (h/2): observed order {order:.2}");
+    assert!((3.0..5.5).contains(&order), "observed order {order:.2}");
+    // The default grid keeps the accuracy the replay promises (1e-4 of the rms).
+    let default = error(&run(256, 5.0, false));
+    eprintln!("default grid: {default:.3e} of the rms");
+    assert!(default < 1e-4, "default grid off by {default:e} of the rms");
 }

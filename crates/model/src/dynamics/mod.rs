@@ -11,6 +11,7 @@ pub mod periodic_table;
 pub mod propagator;
 pub mod rk4;
 pub mod simulator;
+mod simulator_ramp;
 mod simulator_table;
 pub mod stability;
 pub mod stage_grid;

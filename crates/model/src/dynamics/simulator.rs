@@ -102,8 +102,23 @@ impl PhaseLaw {
         self.phase0 + self.per_omega * (self.omega0 * s + 0.5 * self.alpha * s * s)
     }
 
-    fn omega(&self, s: f64) -> f64 {
+    /// Pinion speed Ω_p (rad/s) at `s` seconds into the block.
+    pub(super) fn omega(&self, s: f64) -> f64 {
         self.omega0 + self.alpha * s
+    }
+
+    /// dΦ/dt per rad/s of pinion speed: z_p / 2π.
+    pub(super) fn per_omega(&self) -> f64 {
+        self.per_omega
+    }
+
+    /// The mesh frequency dΦ/dt (cycles/s) where the phase is `phase`
+    /// (≥ Φ0), from (dΦ/dt)² = (dΦ/dt)₀² + 2 (z_p/2π) α (Φ − Φ0).
+    pub(super) fn mesh_rate_at(&self, phase: f64) -> f64 {
+        let f0 = self.per_omega * self.omega0;
+        (f0 * f0 + 2.0 * self.per_omega * self.alpha * (phase - self.phase0))
+            .max(0.0)
+            .sqrt()
     }
 
     fn torque(&self, s: f64) -> f64 {
@@ -310,7 +325,10 @@ impl<'a> Simulator<'a> {
     /// interval: sample k is at `sim.time + k·dt`.
     ///
     /// A block at constant speed and torque of a linear model goes through the
-    /// exact one-cycle propagator; anything else through [`Self::advance_rk4`].
+    /// exact one-cycle propagator; a speed ramp at constant torque of such a
+    /// model (friction independent of the speed) through RK4 in the mesh phase
+    /// on the propagator's stage grid (`simulator_ramp.rs`); anything else
+    /// through [`Self::advance_rk4`].
     /// Both integrate the same equations with RK4 on event-aligned grids of
     /// the same density (agreeing to ~4e-7 of each channel's peak at 4875 rpm).
     ///
@@ -318,8 +336,8 @@ impl<'a> Simulator<'a> {
     /// built for and is reused only for blocks at exactly those values; any
     /// other held block rebuilds it (about one mesh cycle of RK4 work on
     /// 11 + 2·slots per per-tooth surface columns, ~1–2 ms), and a block whose
-    /// speed or torque ramps, or whose grid would exceed 8192 steps per cycle
-    /// (below ~52 rpm for the reference gear), is integrated step by step.
+    /// torque ramps, or whose grid would exceed 8192 steps per cycle (below
+    /// ~52 rpm for the reference gear), is integrated step by step.
     pub fn advance(
         &self,
         sim: &mut SimState,
@@ -362,6 +380,8 @@ impl<'a> Simulator<'a> {
             && self.table_steps(omega).is_some()
         {
             self.advance_table(sim, drive, dt, samples, sink);
+        } else if samples > 0 && dt > 0.0 && self.ramp_applies(drive, samples as f64 * dt) {
+            self.advance_ramp(sim, drive, dt, samples, sink);
         } else {
             self.advance_rk4(sim, drive, dt, samples, sink);
         }

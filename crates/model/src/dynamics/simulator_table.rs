@@ -181,25 +181,65 @@ impl<'s, 'a> Walker<'s, 'a> {
     /// The outputs at `phase` in step s of cycle k (with ε and net Δh
     /// unless the simulator goes without reports).
     fn outputs_at(&mut self, phase: f64, k: f64, s: usize) -> Outputs {
-        let (grid, rate_scale) = (self.grid, self.rate_scale);
+        let (sim, grid, rate_scale) = (self.sim, self.grid, self.rate_scale);
         let st = self.table.steps[s];
         let theta = ((phase - k - st.start) / (st.end - st.start)).clamp(0.0, 1.0);
+        let sample = GridSample {
+            step: s,
+            theta,
+            phase,
+            cycle: k,
+            omega_p: self.omega_p,
+            torque_nm: self.torque_nm,
+            rate_scale,
+        };
         let (x, weights) = self.state_at(phase, k, s);
+        sample.outputs(sim, grid, &x, weights)
+    }
+}
+
+/// Where an output sample lies on a [`StageGrid`]: step `step` of cycle
+/// `cycle` at fraction `theta`, mesh phase `phase` (cycles), at pinion speed
+/// Ω_p (rad/s) and torque T_p (N·m), with `rate_scale` = Ω_p / Ω_eval.
+pub(super) struct GridSample {
+    pub(super) step: usize,
+    pub(super) theta: f64,
+    pub(super) phase: f64,
+    pub(super) cycle: f64,
+    pub(super) omega_p: f64,
+    pub(super) torque_nm: f64,
+    pub(super) rate_scale: f64,
+}
+
+impl GridSample {
+    /// The outputs of state `x` here (with ε and net Δh unless `sim` goes
+    /// without reports): from the grid's rows where the step is smooth, else
+    /// from the mesh evaluated at the sample; `weights` are the cycle's
+    /// forced entries (1, c_k).
+    pub(super) fn outputs(
+        &self,
+        sim: &Simulator<'_>,
+        grid: &StageGrid,
+        x: &[f64; N],
+        weights: &[f64],
+    ) -> Outputs {
+        let (s, k, phase) = (self.step, self.cycle, self.phase);
+        let st = grid.steps[s];
         let (lo, hi) = (k + st.seg_start, k + st.seg_end);
         let eps = 1e-9 * (hi - lo);
         let inside = phase.clamp(lo + eps, hi - eps);
         let mut out = if grid.smooth[s] {
-            let rows = grid.rows_at(s, theta, &x, weights, rate_scale);
-            outputs_from_rows(self.sim.system, &rows, &x)
+            let rows = grid.rows_at(s, self.theta, x, weights, self.rate_scale);
+            outputs_from_rows(sim.system, &rows, x)
         } else {
             // (The rows are not a polynomial here: evaluate the mesh.)
-            let c = dynamic_coefficients(self.sim.system, inside, self.omega_p, self.torque_nm);
-            let state = State::from_vec(&x);
-            let m = motion(self.sim.system, &c, &state, self.torque_nm, true);
-            outputs(self.sim.system, &c, &state, &m)
+            let c = dynamic_coefficients(sim.system, inside, self.omega_p, self.torque_nm);
+            let state = State::from_vec(x);
+            let m = motion(sim.system, &c, &state, self.torque_nm, true);
+            outputs(sim.system, &c, &state, &m)
         };
-        if self.sim.reports {
-            let c = mesh_coefficients(self.sim.system, inside, self.omega_p, self.torque_nm);
+        if sim.reports {
+            let c = mesh_coefficients(sim.system, inside, self.omega_p, self.torque_nm);
             out[Channel::Dh as usize] = c.net_dh;
             out[Channel::Ste as usize] = c.ste;
         }
@@ -248,6 +288,26 @@ impl Simulator<'_> {
         self.built.set(b);
     }
 
+    /// The stage grid for torque T_p (N·m), evaluation speed Ω_eval (rad/s)
+    /// and `steps` steps per cycle: the cached one if it matches, else a new
+    /// one (counted). Taken out of the cache: the caller puts it back.
+    pub(super) fn stage_grid(&self, torque_nm: f64, omega_eval: f64, steps: usize) -> StageGrid {
+        match self.stages.take() {
+            Some(g) if g.matches(torque_nm, omega_eval, steps) => g,
+            _ => {
+                let (grid, seconds) = self.timed(|| {
+                    let basis = Arc::new(ToothBasis::new(self.system));
+                    StageGrid::build(basis, torque_nm, omega_eval, steps)
+                });
+                self.count(|b| {
+                    b.stage_grids += 1;
+                    b.grid_seconds += seconds;
+                });
+                grid
+            }
+        }
+    }
+
     /// [`Simulator::advance`] for a block at constant speed and torque through
     /// the exact one-cycle propagator (the caller checked that it applies);
     /// `sink` gets each sample's mesh phase with its outputs.
@@ -269,20 +329,7 @@ impl Simulator<'_> {
             .table_steps(omega)
             .expect("the caller checked the grid size");
         let omega_eval = StageGrid::evaluation_speed(self.system, omega);
-        let grid = match self.stages.take() {
-            Some(g) if g.matches(torque, omega_eval, steps) => g,
-            _ => {
-                let (grid, seconds) = self.timed(|| {
-                    let basis = Arc::new(ToothBasis::new(self.system));
-                    StageGrid::build(basis, torque, omega_eval, steps)
-                });
-                self.count(|b| {
-                    b.stage_grids += 1;
-                    b.grid_seconds += seconds;
-                });
-                grid
-            }
-        };
+        let grid = self.stage_grid(torque, omega_eval, steps);
         let table = match self.table.take() {
             Some(t) if t.omega_p == omega && t.torque_nm == torque => t,
             recycled => {

@@ -143,6 +143,52 @@ impl StageGrid {
         (rows, phi)
     }
 
+    /// The homogeneous rows and the forcing (as [`Self::point`] combines it)
+    /// at fraction θ ∈ [0, 1] of step s: those of the stored point at θ = 0,
+    /// ½ or 1, else the quartic through the step's five points.
+    pub(super) fn coefficients_at(
+        &self,
+        s: usize,
+        theta: f64,
+        weights: &[f64],
+        rate_scale: f64,
+    ) -> (MeshRows, [f64; ROWS]) {
+        let stored = [(0.0, 0), (0.5, 2), (1.0, 4)];
+        if let Some(&(_, i)) = stored.iter().find(|(t, _)| *t == theta) {
+            let (rows, phi) = self.point(s, i, weights, rate_scale);
+            return (*rows, phi);
+        }
+        let (mut rows, mut phi) = (MeshRows::default(), [0.0; ROWS]);
+        for (i, li) in lagrange_quarters(theta).into_iter().enumerate() {
+            let (r, f) = self.point(s, i, weights, rate_scale);
+            for q in 0..ROWS {
+                rows.alpha[q] += li * r.alpha[q];
+                rows.beta[q] += li * r.beta[q];
+                phi[q] += li * f[q];
+            }
+        }
+        (rows, phi)
+    }
+
+    /// z̈ (m/s²) of the flat state `x` with the rows and forcing `phi` of
+    /// one phase ([`Self::coefficients_at`]).
+    #[inline(always)]
+    pub(super) fn acceleration(
+        &self,
+        rows: &MeshRows,
+        phi: &[f64; ROWS],
+        x: &[f64; N],
+    ) -> [f64; DOF] {
+        let (d, dr) = deflection(x);
+        std::array::from_fn(|r| {
+            rows.alpha[r] * d
+                + rows.beta[r] * dr
+                + self.kappa[r] * x[r]
+                + self.gamma[r] * x[DOF + r]
+                + phi[r]
+        })
+    }
+
     /// Every row (z̈, θ̈_p, θ̈_g, Σ N) of state `x` at fraction θ ∈ [0, 1] of
     /// step s: the rows of the quartic through the step's five points
     /// (θ = 0 and 1 give the one-sided values at its nodes).
