@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use crate::acoustics::{spl_at, SplLevels, TransferFunction};
-use crate::config::ParamSet;
+use crate::config::{ParamSet, Params};
 use crate::dynamics::lti::{Complex, LtiModel};
 use crate::dynamics::{
     periodic_steady_state, Channel, Excitation, GearSystem, LtiDamping, Method, OperatingPoint,
@@ -135,7 +135,16 @@ pub fn analyze_system(
     params: &ParamSet,
     method: Method,
 ) -> Result<AnalysisReport> {
-    let typed = params.typed();
+    analyze_typed(system, params, &params.typed(), method)
+}
+
+/// [`analyze_system`] with the typed form of `params` already converted.
+fn analyze_typed(
+    system: &GearSystem,
+    params: &ParamSet,
+    typed: &Params,
+    method: Method,
+) -> Result<AnalysisReport> {
     let harmonics = typed.analysis.harmonics as usize;
     let cycles = excitation_cycles(system);
     let op = OperatingPoint {
@@ -225,6 +234,7 @@ fn apply_modal_frequency_response(system: &GearSystem, sol: &mut PeriodicSolutio
 
 /// Build the system from `params` and analyze its operating point.
 pub fn analyze(params: &ParamSet, method: Method) -> Result<AnalysisReport> {
-    let system = GearSystem::from_params(&params.typed())?;
-    analyze_system(&system, params, method)
+    let typed = params.typed();
+    let system = GearSystem::from_params(&typed)?;
+    analyze_typed(&system, params, &typed, method)
 }

@@ -33,7 +33,7 @@ pub const MAX_CORRELATED: usize = 1 << 19;
 pub const MAX_LAG: usize = 1 << 20;
 
 /// The first and last time of each signal as text, for errors.
-fn span(s: &Signal) -> String {
+pub(crate) fn span(s: &Signal) -> String {
     format!(
         "{} covers {:.3}–{:.3} s",
         s.name,

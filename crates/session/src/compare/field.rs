@@ -145,9 +145,8 @@ impl FieldReader {
                         return Err(field_error(
                             &self.spec,
                             format!(
-                                "block {RATE_FIELD} {r} Hz; accepted a number in [{}, {}] Hz",
-                                super::short_number(low),
-                                super::short_number(high)
+                                "block {RATE_FIELD} {r} Hz; {}",
+                                super::accepted_range((low, high), "Hz")
                             ),
                         ));
                     }

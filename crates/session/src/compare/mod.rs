@@ -142,17 +142,26 @@ pub fn check_option(
     if v.is_finite() && (low..=high).contains(&v) {
         return Ok(v);
     }
+    Err(CompareError::Option(format!(
+        "{name} {}: {}",
+        short_number(v),
+        accepted_range((low, high), unit)
+    )))
+}
+
+/// `accepted a number in [low, high]`, then ` unit` unless `unit` is empty:
+/// how every range error of a comparison ends.
+pub(crate) fn accepted_range((low, high): (f64, f64), unit: &str) -> String {
     let unit = if unit.is_empty() {
         String::new()
     } else {
         format!(" {unit}")
     };
-    Err(CompareError::Option(format!(
-        "{name} {}: accepted a number in [{}, {}]{unit}",
-        short_number(v),
+    format!(
+        "accepted a number in [{}, {}]{unit}",
         short_number(low),
         short_number(high)
-    )))
+    )
 }
 
 /// Where the predicted stream comes from by default.
@@ -289,13 +298,9 @@ pub fn compare_signals(
         let end = measured.end().min(predicted.end());
         if end <= start {
             return Err(CompareError::Overlap(format!(
-                "{} covers {:.3}–{:.3} s, {} covers {:.3}–{:.3} s",
-                measured.name,
-                measured.clock_s(measured.t0),
-                measured.clock_s(measured.end()),
-                predicted.name,
-                predicted.clock_s(predicted.t0),
-                predicted.clock_s(predicted.end())
+                "{}, {}",
+                align::span(&measured),
+                align::span(&predicted)
             )));
         }
         Alignment {
