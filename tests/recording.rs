@@ -12,10 +12,10 @@ use std::time::{Duration, Instant};
 
 use common::bags::{self, Sent, T0};
 use common::python::run_script;
+use gearnoise::recording::RecordingError;
 use gearnoise::recording::{
     recover, reindex, BagMetadata, BagReader, BagWriter, ReadOptions, Split, WriterOptions,
 };
-use gearnoise::Error;
 
 const TOLERANT: ReadOptions = ReadOptions { tolerant: true };
 
@@ -62,7 +62,7 @@ fn counts_of(sent: &[Sent]) -> serde_json::Value {
     serde_json::Value::Object(m)
 }
 
-fn one_line(e: &Error, file: &str) -> String {
+fn one_line(e: &RecordingError, file: &str) -> String {
     let s = e.to_string();
     assert!(!s.contains('\n'), "multi-line error: {s}");
     assert!(s.contains(file), "error does not name {file}: {s}");

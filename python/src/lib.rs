@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use gearnoise_commands::analyze::{self, parse_method, Reference};
 use gearnoise_commands::compare::{self as comparison, Settings};
 use gearnoise_commands::{replay, sweep, RecordedSources, Sources};
-use gearnoise_core::error::{Error, Result};
+use gearnoise_session::error::{Result, SessionError};
 use gearnoise_tables::{ipc_stream, Provenance, RecordBatch};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -30,8 +30,8 @@ create_exception!(
 /// Payload and the parameter warnings collected on the way.
 type Warned<T> = (T, Vec<String>);
 
-fn to_py(e: Error) -> PyErr {
-    GearnoiseError::new_err(e.to_string())
+fn to_py(e: impl Into<SessionError>) -> PyErr {
+    GearnoiseError::new_err(e.into().to_string())
 }
 
 fn sources(preset: String, config: Vec<PathBuf>, set: Vec<String>) -> Sources {
@@ -91,11 +91,11 @@ fn analyze_table<'py>(
     let (batch, w) = detached(py, move |w| {
         let params = sources(preset, config, set).load(w)?;
         let analysis = analyze::run(&params, parse_method(&method)?, None)?;
-        gearnoise_tables::analysis_table(
+        Ok(gearnoise_tables::analysis_table(
             &analysis.report,
             &params,
             &Provenance::of_command("analyze"),
-        )
+        )?)
     })?;
     Ok((bytes(py, &batch)?, w))
 }
@@ -119,7 +119,7 @@ fn sweep_table<'py>(
         let method = parse_method(&method)?;
         let swept = sweep::run(&base, grid, method, sweep::jobs(jobs)?, |_| {});
         if let Some(e) = swept.all_failed() {
-            return Err(e);
+            return Err(e.into());
         }
         let provenance = Provenance::of_command("sweep");
         let batch = gearnoise_tables::sweep_table(&base, &swept.grid, &swept.points, &provenance)?;

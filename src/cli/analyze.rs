@@ -47,7 +47,7 @@ pub struct AnalyzeArgs {
     parquet: Option<PathBuf>,
 }
 
-pub fn run(args: &AnalyzeArgs) -> crate::Result<()> {
+pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     let params = args.config.load()?;
     let method = match args.method {
         MethodArg::Shooting => Method::Shooting,

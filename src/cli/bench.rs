@@ -97,7 +97,7 @@ pub(super) fn cpu_note(cpu: Option<f64>, scale: f64, unit: &str) -> String {
 }
 
 /// The run's sizes: (samples per block, steady-state repeats), or the option out of range.
-fn checked(args: &BenchArgs) -> crate::Result<(usize, usize)> {
+fn checked(args: &BenchArgs) -> anyhow::Result<(usize, usize)> {
     use crate::Error;
     let within = |v: f64, low: f64, low_open: bool, high: f64| {
         v.is_finite() && (if low_open { v > low } else { v >= low }) && v <= high
@@ -108,7 +108,8 @@ fn checked(args: &BenchArgs) -> crate::Result<(usize, usize)> {
                 "--compare-seconds",
                 crate::error::compact(s),
                 "a number in (0, 3600]",
-            ));
+            )
+            .into());
         }
     }
     if !within(args.sample_rate_hz, 0.0, true, 1e6) {
@@ -117,15 +118,16 @@ fn checked(args: &BenchArgs) -> crate::Result<(usize, usize)> {
             "--sample-rate-hz",
             crate::error::compact(args.sample_rate_hz),
             accepted,
-        ));
+        )
+        .into());
     }
     if !(1..=1 << 20).contains(&args.block) {
         let accepted = "an integer in [1, 1048576]";
-        return Err(Error::invalid("--block", args.block, accepted));
+        return Err(Error::invalid("--block", args.block, accepted).into());
     }
     if !(1..=1_000_000).contains(&args.repeats) {
         let accepted = "an integer in [1, 1000000]";
-        return Err(Error::invalid("--repeats", args.repeats, accepted));
+        return Err(Error::invalid("--repeats", args.repeats, accepted).into());
     }
     // The transient times the blocks after the first: at least one more.
     let (min_s, why) = if args.session {
@@ -143,12 +145,12 @@ fn checked(args: &BenchArgs) -> crate::Result<(usize, usize)> {
     };
     if !within(args.seconds, min_s, false, 3600.0) {
         let accepted = format!("a number in [{min_s}, 3600] ({why})");
-        return Err(Error::invalid("--seconds", args.seconds, accepted));
+        return Err(Error::invalid("--seconds", args.seconds, accepted).into());
     }
     Ok((args.block as usize, args.repeats as usize))
 }
 
-pub fn run(args: &BenchArgs) -> crate::Result<()> {
+pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let (block, repeats) = checked(args)?;
     if let Some(seconds) = args.compare_seconds {
         return super::bench_compare::bench_compare(seconds, args.sample_rate_hz);

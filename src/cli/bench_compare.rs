@@ -5,7 +5,7 @@ use super::bench::{cpu_note, Clock};
 use crate::synthetic;
 
 /// Writes the synthetic bag to a temporary folder, times the comparison of it.
-pub fn bench_compare(seconds: f64, fs: f64) -> crate::Result<()> {
+pub fn bench_compare(seconds: f64, fs: f64) -> anyhow::Result<()> {
     let dir = std::env::temp_dir().join(format!("gearnoise-bench-compare-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let options = synthetic::bench_bag(&dir, seconds, fs)?;

@@ -13,7 +13,7 @@ use crate::session::replay::{open_for_replay, replay_timed};
 use crate::session::{Input, InputKind, Output, Received, Session};
 
 /// The session at a constant operating point: per-block cost of what the node runs.
-pub fn bench_session(params: &ParamSet, seconds: f64) -> crate::Result<()> {
+pub fn bench_session(params: &ParamSet, seconds: f64) -> anyhow::Result<()> {
     let mut session = Session::new(params)?;
     let operating = params.typed().operating;
     let (rpm, torque) = (operating.speed_rpm, operating.torque_nm);
@@ -68,7 +68,7 @@ fn seconds_since_start() -> f64 {
 /// `peer`, the RK4 peer ([`crate::dynamics::peer`]) runs the bag's drive
 /// history too, interleaved with the replay over [`PEER_ROUNDS`] rounds, and
 /// both real-time factors (medians) and their ratio are printed.
-pub fn bench_replay(bag: &Path, config: &RecordedConfigArgs, peer: bool) -> crate::Result<()> {
+pub fn bench_replay(bag: &Path, config: &RecordedConfigArgs, peer: bool) -> anyhow::Result<()> {
     let rounds = if peer { PEER_ROUNDS } else { 1 };
     let (mut replay_times, mut peer_times) = (Vec::new(), Vec::new());
     let mut peer_run = None;
@@ -181,7 +181,7 @@ fn time_peer(
     params: &ParamSet,
     history: &[(f64, f64, f64)],
     run: &mut Option<(f64, u64)>,
-) -> crate::Result<(f64, Option<f64>)> {
+) -> anyhow::Result<(f64, Option<f64>)> {
     let system = crate::dynamics::GearSystem::from_params(&params.typed())?;
     let (&(end, _, _), samples) = history.split_last().unwrap_or((&(0.0, 0.0, 0.0), &[]));
     let pieces = held_pieces(samples, end);
@@ -193,7 +193,7 @@ pub(super) fn time_pieces(
     system: &crate::dynamics::GearSystem,
     pieces: &[PeerPiece],
     run: &mut Option<(f64, u64)>,
-) -> crate::Result<(f64, Option<f64>)> {
+) -> anyhow::Result<(f64, Option<f64>)> {
     let peer = Rk4Peer::new(system, PEER_STEPS_PER_CYCLE)
         .map_err(|e| crate::Error::invalid("--peer", "set", e.to_string()))?;
     let (mut x, mut phase) = (PeerState::zeros(), 0.0);
@@ -208,7 +208,7 @@ pub(super) fn time_pieces(
 
 /// The held drive history of a bag's `ShaftState` inputs: (log time s from
 /// the first, rpm, N·m), then (end of the recording, 0, 0).
-fn drive_history(reader: &BagReader, bag: &Path) -> crate::Result<Vec<(f64, f64, f64)>> {
+fn drive_history(reader: &BagReader, bag: &Path) -> anyhow::Result<Vec<(f64, f64, f64)>> {
     let mut raw = Vec::new();
     for msg in reader.messages() {
         let msg = msg?;
@@ -220,11 +220,12 @@ fn drive_history(reader: &BagReader, bag: &Path) -> crate::Result<Vec<(f64, f64,
         }
     }
     let Some(&(first, _, _)) = raw.first() else {
-        return Err(crate::Error::recording(
+        return Err(crate::recording::RecordingError::new(
             bag,
             None,
             "the RK4 peer needs ShaftState inputs".to_string(),
-        ));
+        )
+        .into());
     };
     let end = reader.time_range().map_or(first, |(_, e)| e);
     let s = |ns: u64| ns.saturating_sub(first) as f64 * 1e-9;

@@ -116,20 +116,20 @@ impl CompareArgs {
 }
 
 /// The bag and the settings of `args`.
-fn resolve(args: &CompareArgs) -> crate::Result<(PathBuf, Settings)> {
+fn resolve(args: &CompareArgs) -> anyhow::Result<(PathBuf, Settings)> {
     let (input, replay) = commands::resolve(args.input.as_deref(), args.replay.as_deref())?;
     Ok((input, args.settings(replay)))
 }
 
 /// The report of the comparison `args` ask for (also `gearnoise report BAG -- ARGS`).
-pub(super) fn report_of(args: &CompareArgs) -> crate::Result<compare::CompareReport> {
+pub(super) fn report_of(args: &CompareArgs) -> anyhow::Result<compare::CompareReport> {
     let (input, settings) = resolve(args)?;
     let (options, _) =
         super::warned(|w| commands::options(&settings, &args.config.sources(), &input, w))?;
     Ok(compare::compare(&input, &options)?)
 }
 
-pub fn run(args: &CompareArgs) -> crate::Result<()> {
+pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     let (input, settings) = resolve(args)?;
     let sources = args.config.sources();
     let mut warnings = Vec::new();
@@ -144,7 +144,7 @@ pub fn run(args: &CompareArgs) -> crate::Result<()> {
         Ok(o) => o,
         Err(e) => {
             print_warnings(&warnings);
-            return Err(e);
+            return Err(e.into());
         }
     };
     // The warnings come first, also when the comparison then fails.

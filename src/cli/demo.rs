@@ -71,14 +71,15 @@ fn civil_from_days(z: i64) -> (i64, u32, u32) {
     (yoe + era * 400 + i64::from(m <= 2), m, d)
 }
 
-pub fn run(args: &DemoArgs) -> crate::Result<()> {
+pub fn run(args: &DemoArgs) -> anyhow::Result<()> {
     let params = args.config.load()?;
     if !(args.seconds.is_finite() && args.seconds > 0.0 && args.seconds <= 3600.0) {
         return Err(crate::Error::invalid(
             "--seconds",
             crate::error::compact(args.seconds),
             "a duration in (0, 3600] s",
-        ));
+        )
+        .into());
     }
     crate::Error::check_in_range("--wait", args.wait, crate::ros::node::play::WAIT_RANGE)?;
     // Before any directory is made: a port taken or an address not here fails first.
@@ -248,7 +249,7 @@ fn mixed_torque(rig: &RunUp, report: &crate::messages::types::HarmonicSpl) -> bo
 /// SPL per harmonic vs rpm (`spl_l_px_vs_rpm`, `spl_l_py_vs_rpm`) with the rig's
 /// events marked; windows that straddle a torque step are left out of the
 /// lines and drawn as grey circles.
-fn plots(run: &DemoRun, rig: &RunUp, out: &std::path::Path) -> crate::Result<Vec<PathBuf>> {
+fn plots(run: &DemoRun, rig: &RunUp, out: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
     let harmonics = run.reports.first().map_or(0, |(_, r)| r.harmonics.len());
     let speed = crate::config::registry::axis_label("operating.speed_rpm");
     let mut written = Vec::new();
@@ -292,7 +293,7 @@ fn plots(run: &DemoRun, rig: &RunUp, out: &std::path::Path) -> crate::Result<Vec
 
 /// A new, empty `bags/demo-<stamp>` (then `-2`, `-3`, … when a demo started in
 /// the same second has it), created here so that two demos never share one.
-fn new_demo_dir(stamp: &str) -> crate::Result<PathBuf> {
+fn new_demo_dir(stamp: &str) -> anyhow::Result<PathBuf> {
     let bags = PathBuf::from("bags");
     std::fs::create_dir_all(&bags).map_err(|e| crate::Error::file("--out", "bags", e))?;
     for n in 1..1000 {
@@ -303,14 +304,15 @@ fn new_demo_dir(stamp: &str) -> crate::Result<PathBuf> {
         match std::fs::create_dir(&dir) {
             Ok(()) => return Ok(dir),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(crate::Error::file("--out", dir.display().to_string(), e)),
+            Err(e) => return Err(crate::Error::file("--out", dir.display().to_string(), e).into()),
         }
     }
-    Err(crate::Error::recording(
+    Err(crate::recording::RecordingError::new(
         &bags,
         None,
         format!("999 demo bags of {stamp} exist already; name one with --out"),
-    ))
+    )
+    .into())
 }
 
 /// The rig's events on the rpm axis: each torque step (the first at the

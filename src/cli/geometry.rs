@@ -14,7 +14,7 @@ pub struct GeometryArgs {
     json: bool,
 }
 
-pub fn run(args: &GeometryArgs) -> crate::Result<()> {
+pub fn run(args: &GeometryArgs) -> anyhow::Result<()> {
     let params = args.config.load()?;
     let report = geometry_report(&params)?;
     if args.json {

@@ -18,7 +18,7 @@ pub struct LiveArgs {
 }
 
 /// `[ADDR:]PORT` (ADDR an IPv4 address, a host name or `[IPv6]`) as (address, port).
-pub fn parse_live(text: &str) -> crate::Result<(Option<String>, u16)> {
+pub fn parse_live(text: &str) -> anyhow::Result<(Option<String>, u16)> {
     let bad = |why: &str| crate::Error::invalid("--live", text, why);
     let (addr, port) = match text.rsplit_once(':') {
         Some((a, p)) => (Some(a.trim_start_matches('[').trim_end_matches(']')), p),
@@ -29,7 +29,7 @@ pub fn parse_live(text: &str) -> crate::Result<(Option<String>, u16)> {
             bad("[ADDR:]PORT with a port in [1, 65535], e.g. 8765 or 127.0.0.1:8765")
         })?;
     if addr.is_some_and(str::is_empty) {
-        return Err(bad("an address before the colon, e.g. 127.0.0.1:8765"));
+        return Err(bad("an address before the colon, e.g. 127.0.0.1:8765").into());
     }
     Ok((addr.map(str::to_string), port))
 }
@@ -38,7 +38,7 @@ impl LiveArgs {
     /// The `live.*` parameters of `params` with `--live` applied over them. `--live`
     /// changes a copy only: the parameter set the bag records is the same with or
     /// without it, so a run's recording does not depend on whether it was watched.
-    pub fn settings(&self, params: &ParamSet) -> crate::Result<LiveParams> {
+    pub fn settings(&self, params: &ParamSet) -> anyhow::Result<LiveParams> {
         let mut live = params.typed().live;
         if let Some(text) = &self.live {
             let (addr, port) = parse_live(text)?;
@@ -57,7 +57,7 @@ impl LiveArgs {
 
 /// The live view when `live.enabled`: started, its URL and limits on stderr, with a
 /// warning naming the address when it is not loopback.
-pub fn start(live: &LiveParams) -> crate::Result<Option<LiveView>> {
+pub fn start(live: &LiveParams) -> anyhow::Result<Option<LiveView>> {
     if !live.enabled {
         return Ok(None);
     }
@@ -66,7 +66,7 @@ pub fn start(live: &LiveParams) -> crate::Result<Option<LiveView>> {
         port: live.port,
         limits: Limits::default(),
     };
-    let view = LiveView::start(&options).map_err(|e| crate::Error::Unsupported(e.to_string()))?;
+    let view = LiveView::start(&options)?;
     if !is_loopback(&live.address) {
         eprintln!(
             "gearnoise: warning: the live view listens on {} ({}), beyond this machine: anyone who can reach it sees every topic",

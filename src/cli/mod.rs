@@ -108,14 +108,14 @@ impl ConfigArgs {
     }
 
     /// The preset, overlaid by the config files, then by every `--set`.
-    pub fn load(&self) -> crate::Result<ParamSet> {
+    pub fn load(&self) -> anyhow::Result<ParamSet> {
         Ok(self.load_over_recording(None)?.0)
     }
 
     /// The preset, overlaid by the parameters recorded in `bag` (if it holds
     /// them), then by the config files, then by every `--set`; and whether the
     /// bag's parameters were applied.
-    pub fn load_over_recording(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, bool)> {
+    pub fn load_over_recording(&self, bag: Option<&Path>) -> anyhow::Result<(ParamSet, bool)> {
         match bag {
             Some(bag) => self.load_over(Some((&open_for_replay(bag)?, bag))),
             None => self.load_over(None),
@@ -123,19 +123,22 @@ impl ConfigArgs {
     }
 
     /// [`Self::load_over_recording`] of a bag already open (`path` names it).
-    pub fn load_over(&self, bag: Option<(&BagReader, &Path)>) -> crate::Result<(ParamSet, bool)> {
+    pub fn load_over(&self, bag: Option<(&BagReader, &Path)>) -> anyhow::Result<(ParamSet, bool)> {
         warned(|w| self.sources().load_over(bag, w))
     }
 }
 
 /// Runs `f`, printing the warnings it collects to stderr (also when it fails).
-pub(crate) fn warned<T>(f: impl FnOnce(&mut Vec<String>) -> crate::Result<T>) -> crate::Result<T> {
+pub(crate) fn warned<T, E>(f: impl FnOnce(&mut Vec<String>) -> Result<T, E>) -> anyhow::Result<T>
+where
+    E: std::error::Error + Send + Sync + 'static,
+{
     let mut warnings = Vec::new();
     let result = f(&mut warnings);
     for warning in warnings {
         eprintln!("gearnoise: warning: {warning}");
     }
-    result
+    Ok(result?)
 }
 
 /// Parameter sources of a command that runs the model on a recorded bag: by
@@ -166,7 +169,7 @@ impl RecordedConfigArgs {
     }
 
     /// [`ConfigArgs::load_over_recording`] of `bag`, unless told to ignore it.
-    pub fn load_for(&self, bag: Option<&Path>) -> crate::Result<(ParamSet, Option<RecordSource>)> {
+    pub fn load_for(&self, bag: Option<&Path>) -> anyhow::Result<(ParamSet, Option<RecordSource>)> {
         warned(|w| self.sources().load_for(bag, w))
     }
 
@@ -175,7 +178,7 @@ impl RecordedConfigArgs {
         &self,
         reader: &BagReader,
         path: &Path,
-    ) -> crate::Result<(ParamSet, Option<RecordSource>)> {
+    ) -> anyhow::Result<(ParamSet, Option<RecordSource>)> {
         warned(|w| self.sources().load_for_open(reader, path, w))
     }
 }

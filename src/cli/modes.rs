@@ -33,7 +33,7 @@ struct ModesJson {
     equivalent_mass_kg: f64,
 }
 
-pub fn run(args: &ModesArgs) -> crate::Result<()> {
+pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let params = args.config.load()?;
     let system = GearSystem::from_params(&params.typed())?;
     let modes = natural_frequencies(&system);

@@ -92,16 +92,16 @@ pub struct ProbeArgs {
 
 /// SIGINT and SIGTERM set the returned flag (the node and the demo finish
 /// their bag on it).
-pub(super) fn stop_flag() -> crate::Result<Arc<AtomicBool>> {
+pub(super) fn stop_flag() -> anyhow::Result<Arc<AtomicBool>> {
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(sig, Arc::clone(&stop))
-            .map_err(|e| crate::Error::dds("installing the signal handler", e))?;
+            .map_err(|e| gearnoise_node::NodeError::dds("installing the signal handler", e))?;
     }
     Ok(stop)
 }
 
-pub fn run_node(args: &NodeArgs, ros: &RosArgs) -> crate::Result<()> {
+pub fn run_node(args: &NodeArgs, ros: &RosArgs) -> anyhow::Result<()> {
     let mut params = args.config.load()?;
     ros.apply_params(&mut params)?;
     if let Some(dir) = &args.record {
@@ -130,7 +130,7 @@ pub fn run_node(args: &NodeArgs, ros: &RosArgs) -> crate::Result<()> {
     Ok(())
 }
 
-pub fn run_play(args: &PlayArgs) -> crate::Result<()> {
+pub fn run_play(args: &PlayArgs) -> anyhow::Result<()> {
     let opts = PlayOptions {
         rate: args.rate,
         clock: args.clock,
@@ -157,7 +157,7 @@ pub fn run_play(args: &PlayArgs) -> crate::Result<()> {
     Ok(())
 }
 
-pub fn run_probe(a: &ProbeArgs) -> crate::Result<()> {
+pub fn run_probe(a: &ProbeArgs) -> anyhow::Result<()> {
     let mut names = TopicNames::default();
     if let Some(t) = &a.shaft_topic {
         names.shaft_state = t.clone();
@@ -181,5 +181,5 @@ pub fn run_probe(a: &ProbeArgs) -> crate::Result<()> {
         echo_bad: a.echo_bad,
         names,
     };
-    probe::run(&o, DdsEnv::from_env()?, stop_flag()?)
+    Ok(probe::run(&o, DdsEnv::from_env()?, stop_flag()?)?)
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::config::ParamSet;
-use crate::error::Error;
+use crate::recording::RecordingError;
 use crate::reports::parameters::{parameters_markdown, parameters_yaml, parameters_yaml_titled};
 use crate::session::recorded_params::{apply_recorded_from, PARAMETERS_RECORD, PARAMETERS_TOPIC};
 
@@ -21,18 +21,19 @@ pub struct ParamsArgs {
     bag: Option<PathBuf>,
 }
 
-pub fn run(args: &ParamsArgs) -> crate::Result<()> {
+pub fn run(args: &ParamsArgs) -> anyhow::Result<()> {
     let mut params = ParamSet::nasa_glenn();
     if let Some(bag) = &args.bag {
         if !apply_recorded_from(&mut params, bag)? {
-            return Err(Error::recording(
+            return Err(RecordingError::new(
                 bag,
                 None,
                 format!(
                     "holds no recorded parameters (no {PARAMETERS_RECORD} metadata record, \
                      custom_data or {PARAMETERS_TOPIC} topic)"
                 ),
-            ));
+            )
+            .into());
         }
         let title = format!(
             "The parameters {} was recorded with.\nPrinted by `gearnoise params --bag`.",

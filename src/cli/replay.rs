@@ -48,7 +48,7 @@ fn pacer(rate: f64) -> impl FnMut(u64) {
     }
 }
 
-pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
+pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
     crate::Error::check_in_range("--rate", args.rate, crate::ros::node::play::RATE_RANGE)?;
     crate::Error::check_in_range("--wait", args.wait, crate::ros::node::play::WAIT_RANGE)?;
     // The live view's settings from the preset and --set over it (the recorded set
@@ -72,7 +72,7 @@ pub fn replay(args: &ReplayArgs) -> crate::Result<()> {
             args.parquet.is_some(),
             w,
             || match &args.parquet {
-                Some(path) => check_destination("--parquet", path),
+                Some(path) => Ok(check_destination("--parquet", path)?),
                 None => Ok(()),
             },
             |done, total| {
@@ -151,7 +151,7 @@ fn print_damage(damage: &[Damage]) {
     }
 }
 
-pub fn recover_bag(args: &RecoverArgs) -> crate::Result<()> {
+pub fn recover_bag(args: &RecoverArgs) -> anyhow::Result<()> {
     let report = recover(&args.input, &args.out)?;
     if report.messages == 0 {
         // An empty bag would look like a salvage: remove it and say why.
@@ -162,11 +162,12 @@ pub fn recover_bag(args: &RecoverArgs) -> crate::Result<()> {
                 crate::snippet::snippet(&d.reason, 200)
             )
         });
-        return Err(crate::Error::recording(
+        return Err(crate::recording::RecordingError::new(
             &args.input,
             None,
             format!("nothing salvageable: no complete message{why}"),
-        ));
+        )
+        .into());
     }
     println!(
         "recovered {} on {} into {}",
@@ -184,7 +185,7 @@ pub struct ReindexArgs {
     dir: PathBuf,
 }
 
-pub fn reindex_bag(args: &ReindexArgs) -> crate::Result<()> {
+pub fn reindex_bag(args: &ReindexArgs) -> anyhow::Result<()> {
     let (meta, damage) = reindex(&args.dir)?;
     println!(
         "wrote {} ({}, {})",

@@ -34,7 +34,7 @@ struct CompareLine {
 }
 
 /// The comparison `gearnoise compare INPUT ARGS…` reports.
-fn compare(input: &Path, args: &[String]) -> crate::Result<CompareReport> {
+fn compare(input: &Path, args: &[String]) -> anyhow::Result<CompareReport> {
     let line = std::iter::once(input.as_os_str().to_owned()).chain(args.iter().map(Into::into));
     let parsed = CompareLine::try_parse_from(line).map_err(|e| {
         // clap's message on one line, without its usage block.
@@ -61,7 +61,7 @@ fn default_out(input: &Path) -> PathBuf {
     PathBuf::from(format!("{name}-report.html"))
 }
 
-pub fn run(args: &ReportArgs) -> crate::Result<()> {
+pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     let reader = open_for_replay(&args.input)?;
     let (params, recorded) = args.config.load_for_open(&reader, &args.input)?;
     let engine = if args.compare.is_empty() {

@@ -12,9 +12,10 @@ use crate::analysis::{sweep_csv, sweep_json, Grid, SweepPoint};
 use crate::config::{registry, ParamSet};
 use crate::dynamics::lti::natural_frequencies;
 use crate::dynamics::{GearSystem, Method};
-use crate::error::{Error, Result};
+use crate::error::Error;
 use crate::plots::{campbell, heat_map, line_chart, waterfall, RpmSpectrum, Series};
 use crate::tables::{check_destination, sweep_table, write_parquet, Provenance};
+use anyhow::Result;
 use gearnoise_commands::sweep as commands;
 
 /// The speed parameter that adds a waterfall and a Campbell diagram.
@@ -110,13 +111,14 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
     }
     match swept.all_failed() {
-        Some(e) => Err(e),
+        Some(e) => Err(e.into()),
         None => Ok(()),
     }
 }
 
 fn write_file(option: &str, path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| Error::file(option, path.display().to_string(), e))
+    Ok(std::fs::write(path, text)
+        .map_err(|e| Error::file(option, path.display().to_string(), e))?)
 }
 
 /// Largest harmonic number over the points that succeeded.

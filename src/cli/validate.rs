@@ -23,7 +23,7 @@ pub struct ValidateArgs {
 }
 
 /// Print the report; Ok(false) when a row leaves its tolerance.
-pub fn run(args: &ValidateArgs) -> crate::Result<Report> {
+pub fn run(args: &ValidateArgs) -> anyhow::Result<Report> {
     let report = validate()?;
     let (drawn, link) = match &args.plots {
         Some(dir) => {

@@ -21,13 +21,13 @@ use crate::compare::CompareReport;
 use crate::config::ParamSet;
 use crate::dynamics::lti::natural_frequencies;
 use crate::dynamics::GearSystem;
-use crate::error::{Error, Result};
 use crate::messages::{
     DiagnosticStatus, HarmonicComparison, HarmonicSpl, JointState, RosMessage, ShaftState,
 };
 use crate::recording::BagReader;
 use crate::session::replay::replay_timed;
 use crate::session::{InputKind, Output};
+use gearnoise_session::error::{RecordingError, Result};
 
 pub use crossings::{crossings, Crossing};
 pub use read::{read, RunData};
@@ -154,7 +154,7 @@ pub fn assemble(
         .map(|t| t.message_count)
         .sum();
     if drive_messages == 0 && run.harmonics.is_empty() {
-        return Err(Error::recording(
+        return Err(RecordingError::new(
             input,
             None,
             format!(
@@ -163,7 +163,7 @@ pub fn assemble(
                 JointState::TYPE.ros2_name(),
                 HarmonicSpl::TYPE.ros2_name()
             ),
-        ));
+        ).into());
     }
     let (levels, level_source) = match &run.harmonics_topic {
         Some(topic) => (run.harmonics.clone(), LevelSource::Recorded(topic.clone())),

@@ -7,12 +7,12 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 
 use super::{DrivePoint, StatusSummary};
-use crate::error::{Error, Result};
 use crate::messages::{
     from_cdr_payload, Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl, JointState,
     RosMessage, ShaftState, SurfaceProfile, VibrationBlock,
 };
 use crate::recording::{BagMessage, BagReader};
+use gearnoise_session::error::{RecordingError, Result};
 
 /// One topic of the bag.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -120,7 +120,7 @@ fn of_type(type_name: &str, t: &crate::messages::RosTypeName) -> bool {
 
 fn decode<T: DeserializeOwned>(input: &Path, msg: &BagMessage) -> Result<T> {
     from_cdr_payload(&msg.data).map_err(|e| {
-        Error::recording(
+        RecordingError::new(
             input,
             None,
             format!(
@@ -129,6 +129,7 @@ fn decode<T: DeserializeOwned>(input: &Path, msg: &BagMessage) -> Result<T> {
                 msg.log_time
             ),
         )
+        .into()
     })
 }
 

@@ -4,13 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use gearnoise_core::config::ParamSet;
-use gearnoise_core::error::{Error, Result};
 use gearnoise_session::compare::{
     self, check_option, unit_scale, CompareError, CompareOptions, CompareReport, OrderSettings,
     Request, Sampling, Scaling, SegmentBins, StreamSpec, MAX_DELAY_RANGE_S, SAMPLE_RATE_RANGE_HZ,
     SENSITIVITY_RANGE, SPEED_BIN_RANGE_RPM, SPEED_VARIATION_RANGE, TACHO_PULSES_RANGE,
     TORQUE_BIN_RANGE_NM,
 };
+use gearnoise_session::error::{Error, Result};
 use gearnoise_session::session::recorded_params::RecordSource;
 
 use crate::sources::RecordedSources;
@@ -134,7 +134,7 @@ pub fn resolve(input: Option<&Path>, replay: Option<&str>) -> Result<(PathBuf, O
         (None, Some(bag)) => Ok((PathBuf::from(bag), Some(DEFAULT_REPLAY_FIELD.into()))),
         (None, None) => Err(Error::Unsupported(
             "compare: the recorded run is missing: accepted `gearnoise compare BAG --measured TOPIC:FIELD`".into(),
-        )),
+        ).into()),
     }
 }
 
@@ -262,5 +262,9 @@ pub fn run(
 /// The table of `compare --parquet` (docs/parquet.md) of a comparison of `input`.
 pub fn table(comparison: &Comparison, input: &Path) -> Result<gearnoise_tables::RecordBatch> {
     let provenance = gearnoise_tables::Provenance::of_bag("compare", input)?;
-    gearnoise_tables::comparison_table(&comparison.report, &comparison.params, &provenance)
+    Ok(gearnoise_tables::comparison_table(
+        &comparison.report,
+        &comparison.params,
+        &provenance,
+    )?)
 }

@@ -5,8 +5,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use gearnoise_core::config::ParamSet;
-use gearnoise_core::error::Result;
 use gearnoise_messages::HarmonicSpl;
+use gearnoise_session::error::Result;
 use gearnoise_session::session::recorded_params::RecordSource;
 use gearnoise_session::session::replay::{
     open_for_replay, replay_with, LiveReplay, ReplayOptions, ReplayReport,

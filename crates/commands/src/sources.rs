@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use gearnoise_core::config::ParamSet;
-use gearnoise_core::error::Result;
 use gearnoise_recording::BagReader;
+use gearnoise_session::error::Result;
 use gearnoise_session::session::recorded_params::{
     apply_recorded, check_recorded_files, recorded_record, RecordSource,
 };

@@ -1,4 +1,7 @@
-//! The library's error type: every failure names what was wrong and what is accepted.
+//! The error of the bottom layer (configuration and the model): every failure
+//! names what was wrong and what is accepted. The layers above wrap it in their
+//! own errors (`gearnoise_session::SessionError`, `gearnoise_node::NodeError`);
+//! a bag's failures are `gearnoise_recording::RecordingError`.
 
 use thiserror::Error;
 
@@ -38,19 +41,6 @@ pub enum Error {
     /// The requested analysis cannot be carried out for these inputs.
     #[error("{0}")]
     Unsupported(String),
-    /// DDS (ros2-client / RustDDS) could not be set up or used.
-    #[error("DDS: {0}")]
-    Dds(String),
-    /// A bag (MCAP file, bag directory or `metadata.yaml`) could not be written or read.
-    #[error("{path}{}: {reason}", offset_suffix(.offset))]
-    Recording {
-        /// The file or directory concerned.
-        path: String,
-        /// Byte offset in the file where the problem was found, when there is one.
-        offset: Option<u64>,
-        /// What went wrong, on one line.
-        reason: String,
-    },
 }
 
 /// A number for an error line: as Rust prints it when that is short (`0.32`,
@@ -68,13 +58,6 @@ pub fn compact(v: f64) -> String {
         Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
         None => s,
     }
-}
-
-/// ` at offset N` for [`Error::Recording`], empty without an offset.
-fn offset_suffix(offset: &Option<u64>) -> String {
-    offset
-        .map(|o| format!(" at offset {o}"))
-        .unwrap_or_default()
 }
 
 impl Error {
@@ -116,21 +99,6 @@ impl Error {
 }
 
 impl Error {
-    /// Shorthand for [`Error::Recording`].
-    pub fn recording(
-        path: impl AsRef<std::path::Path>,
-        offset: Option<u64>,
-        reason: impl ToString,
-    ) -> Self {
-        Error::Recording {
-            path: path.as_ref().display().to_string(),
-            offset,
-            reason: reason.to_string().replace('\n', " "),
-        }
-    }
-}
-
-impl Error {
     /// The parameter an [`Error::InvalidParameter`] names.
     pub fn parameter_name(&self) -> Option<&str> {
         match self {
@@ -138,12 +106,7 @@ impl Error {
             _ => None,
         }
     }
-
-    /// Shorthand for [`Error::Dds`] from anything printable.
-    pub fn dds(what: &str, e: impl std::fmt::Debug) -> Self {
-        Error::Dds(format!("{what}: {e:?}").replace('\n', " "))
-    }
 }
 
-/// Result alias used across the library.
+/// Result of configuration and the model.
 pub type Result<T> = std::result::Result<T, Error>;

@@ -6,7 +6,8 @@ use std::net::{IpAddr, Ipv4Addr};
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::Context;
 
-use crate::error::{Error, Result};
+use crate::error::{NodeError, Result};
+use gearnoise_core::error::Error as ModelError;
 
 /// What the ROS environment variables ask of DDS.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,11 +29,9 @@ impl DdsEnv {
         let domain_id = match var("ROS_DOMAIN_ID").map(|s| s.trim().to_string()) {
             None => 0,
             Some(s) if s.is_empty() => 0,
-            Some(s) => s
-                .parse::<u16>()
-                .ok()
-                .filter(|d| *d <= 232)
-                .ok_or_else(|| Error::invalid("ROS_DOMAIN_ID", &s, "an integer in [0, 232]"))?,
+            Some(s) => s.parse::<u16>().ok().filter(|d| *d <= 232).ok_or_else(|| {
+                ModelError::invalid("ROS_DOMAIN_ID", &s, "an integer in [0, 232]")
+            })?,
         };
         let range = var("ROS_AUTOMATIC_DISCOVERY_RANGE").map(|s| s.trim().to_ascii_uppercase());
         let localhost_only = match range.as_deref() {
@@ -41,11 +40,12 @@ impl DdsEnv {
                 var("ROS_LOCALHOST_ONLY").is_some_and(|s| s.trim() == "1")
             }
             Some(other) => {
-                return Err(Error::invalid(
+                return Err(ModelError::invalid(
                     "ROS_AUTOMATIC_DISCOVERY_RANGE",
                     other,
                     "LOCALHOST, SUBNET, OFF or SYSTEM_DEFAULT",
-                ))
+                )
+                .into())
             }
         };
         Ok(DdsEnv {
@@ -62,8 +62,8 @@ impl DdsEnv {
         }
         let participant = builder
             .build()
-            .map_err(|e| Error::dds("creating the domain participant", e))?;
+            .map_err(|e| NodeError::dds("creating the domain participant", e))?;
         Context::from_domain_participant(participant)
-            .map_err(|e| Error::dds("creating the context", e))
+            .map_err(|e| NodeError::dds("creating the context", e))
     }
 }

@@ -8,7 +8,7 @@ use ros2_client::{Node, Publisher, Subscription};
 use super::measured::MeasuredSubscription;
 use super::topics::{advertise, subscribe};
 use crate::diagnostics::LoopStats;
-use crate::error::{Error, Result};
+use crate::error::{NodeError, Result};
 use crate::messages::{
     Clock, DiagnosticArray, HarmonicComparison, HarmonicSpl, JointState, ShaftState,
     SurfaceProfile, VibrationBlock,
@@ -79,7 +79,7 @@ impl Readers {
         let reg = |s: &mut dyn Source, t: usize| {
             poll.registry()
                 .register(s, Token(t), Interest::READABLE)
-                .map_err(|e| Error::dds("registering a reader", e))
+                .map_err(|e| NodeError::dds("registering a reader", e))
         };
         reg(&mut self.shaft, 0)?;
         reg(&mut self.joint, 1)?;

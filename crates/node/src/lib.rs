@@ -20,6 +20,7 @@
 
 pub mod dds;
 mod endpoints;
+pub mod error;
 pub mod live;
 pub mod measured;
 pub mod outputs;
@@ -29,11 +30,12 @@ pub mod ros_args;
 pub mod topics;
 
 pub use dds::DdsEnv;
+pub use error::NodeError;
 pub use live::{run, NodeSummary};
 pub use ros_args::RosArgs;
 
 // The layers below, under the names the modules here use (`crate::config`, …).
-use gearnoise_core::{config, error};
+use gearnoise_core::config;
 use gearnoise_messages as messages;
 use gearnoise_recording as recording;
 use gearnoise_session::{diagnostics, session};

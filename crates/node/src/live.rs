@@ -17,7 +17,7 @@ use super::topics::{wall_ns, SpinnerThread};
 use super::DdsEnv;
 use crate::config::ParamSet;
 use crate::diagnostics::{annotate, annotate_live, report, LoopStats};
-use crate::error::{Error, Result};
+use crate::error::{NodeError, Result};
 use crate::messages::{Clock, Time};
 use crate::recording::BagSummary;
 use crate::session::compare::{CompareConfig, MeasuredStats};
@@ -25,6 +25,7 @@ use crate::session::parameter_events::live_changes;
 use crate::session::record::{RecordTap, SessionRecorder, TapStats};
 use crate::session::topics::TopicNames;
 use crate::session::{Emitted, Input, Received, Session, SessionSettings};
+use gearnoise_core::error::Error as ModelError;
 
 /// Default node name.
 pub const NODE_NAME: &str = "gearnoise";
@@ -82,7 +83,7 @@ pub fn run(
     let (changes_tx, changes) = mpsc::channel::<ParamSet>();
     let mut node = context
         .new_node(node_name, node_options(&params, changes_tx))
-        .map_err(|e| Error::dds("creating the node", e))?;
+        .map_err(|e| NodeError::dds("creating the node", e))?;
     let measured = match (&compare, &measured_topic) {
         (Some(c), Some(topic)) => Some((c, topic.as_str())),
         _ => None,
@@ -90,7 +91,7 @@ pub fn run(
     let mut readers = Readers::subscribe(&mut node, &names, sim_time, measured)?;
     let writers = Writers::create(&mut node, &names, compare.is_some())?;
     let spinner = SpinnerThread::start(&mut node)?;
-    let mut poll = Poll::new().map_err(|e| Error::dds("poll", e))?;
+    let mut poll = Poll::new().map_err(|e| NodeError::dds("poll", e))?;
     readers.register(&poll)?;
 
     let mut live = Live {
@@ -114,7 +115,7 @@ pub fn run(
     while !stop.load(Ordering::Relaxed) {
         if let Err(e) = poll.poll(&mut events, Some(live.wait())) {
             if e.kind() != std::io::ErrorKind::Interrupted {
-                live.result = Err(Error::dds("poll", e));
+                live.result = Err(NodeError::dds("poll", e));
                 break;
             }
         }
@@ -133,11 +134,12 @@ fn node_name(ros: &RosArgs) -> Result<NodeName> {
         .clone()
         .unwrap_or_else(|| NODE_NAME.to_string());
     NodeName::new(&ros.namespace(), &name).map_err(|e| {
-        Error::invalid(
+        ModelError::invalid(
             "__node/__ns",
             format!("{}/{name}", ros.namespace()),
             format!("a ROS 2 node name ({e:?})"),
         )
+        .into()
     })
 }
 
@@ -241,9 +243,9 @@ impl Live {
     }
 
     /// Keeps a recording error (the loop stops at the end of the turn).
-    fn keep(&mut self, r: Result<()>) {
+    fn keep<E: Into<NodeError>>(&mut self, r: std::result::Result<(), E>) {
         if let Err(e) = r {
-            self.result = Err(e);
+            self.result = Err(e.into());
         }
     }
 
@@ -280,7 +282,7 @@ impl Live {
             *sim_now = Some(now);
             if let Some(rec) = recorder.as_mut() {
                 if let Err(e) = rec.clock(&m, now) {
-                    *result = Err(e);
+                    *result = Err(e.into());
                 }
             }
         });

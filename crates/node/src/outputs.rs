@@ -6,7 +6,7 @@ use ros2_client::{Node, NodeName, NodeOptions, Publisher};
 
 use super::topics::{advertise, wait_for_discovery, SpinnerThread};
 use super::DdsEnv;
-use crate::error::{Error, Result};
+use crate::error::{NodeError, Result};
 use crate::messages::{HarmonicSpl, VibrationBlock};
 use crate::session::topics::{self as table, TopicNames};
 use crate::session::{Emitted, Output};
@@ -25,10 +25,10 @@ impl OutputPublisher {
     /// A node `name` on the domain and interfaces `env` allows, publishing on `names`.
     pub fn new(env: DdsEnv, name: &str, names: &TopicNames) -> Result<Self> {
         let context = env.context()?;
-        let node_name = NodeName::new("/", name).map_err(|e| Error::dds("node name", e))?;
+        let node_name = NodeName::new("/", name).map_err(|e| NodeError::dds("node name", e))?;
         let mut node = context
             .new_node(node_name, NodeOptions::new().enable_rosout(false))
-            .map_err(|e| Error::dds("creating the node", e))?;
+            .map_err(|e| NodeError::dds("creating the node", e))?;
         let vibration = advertise(&mut node, &names.vibration, &table::VIBRATION)?;
         let harmonics = advertise(&mut node, &names.harmonics, &table::HARMONICS)?;
         let spinner = Some(SpinnerThread::start(&mut node)?);

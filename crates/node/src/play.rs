@@ -23,7 +23,7 @@ use ros2_client::{NodeName, NodeOptions, Publisher};
 
 use super::topics::{advertise, wait_for_discovery, wall_ns, SpinnerThread};
 use super::DdsEnv;
-use crate::error::{Error, Result};
+use crate::error::{NodeError, Result};
 use crate::messages::{
     from_cdr_payload, to_cdr_payload, Clock, JointState, ShaftState, SurfaceProfile, Time,
 };
@@ -31,6 +31,8 @@ use crate::recording::{BagReader, TopicSpec};
 use crate::session::record::RecordTap;
 use crate::session::topics as table;
 use crate::session::InputKind;
+use gearnoise_core::error::Error as ModelError;
+use gearnoise_recording::RecordingError;
 
 /// Options of [`play`].
 #[derive(Debug, Clone, PartialEq)]
@@ -110,14 +112,14 @@ pub fn play(
     stop: Arc<AtomicBool>,
     mut tap: Option<Box<dyn RecordTap>>,
 ) -> Result<PlaySummary> {
-    Error::check_in_range("--rate", opts.rate, RATE_RANGE)?;
-    Error::check_in_range("--wait", opts.wait_s, WAIT_RANGE)?;
+    ModelError::check_in_range("--rate", opts.rate, RATE_RANGE)?;
+    ModelError::check_in_range("--wait", opts.wait_s, WAIT_RANGE)?;
     let reader = BagReader::open(input)?;
     let context = env.context()?;
-    let name = NodeName::new("/", "gearnoise_play").map_err(|e| Error::dds("node name", e))?;
+    let name = NodeName::new("/", "gearnoise_play").map_err(|e| NodeError::dds("node name", e))?;
     let mut node = context
         .new_node(name, NodeOptions::new().enable_rosout(false))
-        .map_err(|e| Error::dds("creating the node", e))?;
+        .map_err(|e| NodeError::dds("creating the node", e))?;
     let mut pubs: BTreeMap<String, (Pub, usize)> = BTreeMap::new();
     for t in reader.topics() {
         // The input types as replay finds them (`pkg/msg/Type` or `pkg/Type`).
@@ -147,7 +149,7 @@ pub fn play(
         pubs.insert(t.topic.clone(), (p, index));
     }
     if pubs.is_empty() {
-        return Err(Error::recording(
+        return Err(RecordingError::new(
             input,
             None,
             format!(
@@ -156,7 +158,8 @@ pub fn play(
                 table::JOINT_STATES.type_name(),
                 table::SURFACE_PROFILE.type_name()
             ),
-        ));
+        )
+        .into());
     }
     let clock_pub = if opts.clock {
         Some(advertise(&mut node, &opts.clock_topic, &table::CLOCK)?)
@@ -271,7 +274,7 @@ fn send_all(
         let stamp = |t: Time| restamp.map_or(t, |r| r.apply(t));
         let log_ns = stamp(Time::from_nanos(m.log_time as i64)).as_nanos().max(0) as u64;
         let bad = |e: crate::messages::RosError| {
-            Error::recording(input, None, format!("topic {}: {e}", m.topic.topic))
+            RecordingError::new(input, None, format!("topic {}: {e}", m.topic.topic))
         };
         let ok = match p {
             Pub::Shaft(p) => {

@@ -5,7 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::config::ParamSet;
-use crate::error::{Error, Result};
+use crate::error::{NodeError, Result};
+use gearnoise_core::error::Error as ModelError;
 
 /// One parameter source of `--ros-args`, in command-line order.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -29,8 +30,8 @@ pub struct RosArgs {
     pub params: Vec<ParamSource>,
 }
 
-fn bad(arg: &str, accepted: &str) -> Error {
-    Error::invalid("--ros-args", arg, accepted)
+fn bad(arg: &str, accepted: &str) -> NodeError {
+    ModelError::invalid("--ros-args", arg, accepted).into()
 }
 
 impl RosArgs {

@@ -7,9 +7,10 @@ use std::time::{Duration, Instant};
 use ros2_client::qos::{Durability, History, Reliability, WhenFull};
 use ros2_client::{Name, Node, Publisher, QosProfile, Subscription};
 
-use crate::error::{Error, Result};
+use crate::error::{NodeError, Result};
 use crate::messages::RosMessage;
 use crate::session::topics::{Topic, TopicQos};
+use gearnoise_core::error::Error as ModelError;
 
 /// The ros2-client QoS of a [`TopicQos`]. Reliable writers never block the loop: a full
 /// send window fails the publish (counted) instead of waiting.
@@ -35,10 +36,11 @@ fn topic<M: RosMessage>(
     name: &str,
     q: TopicQos,
 ) -> Result<ros2_client::dds::rustdds::Topic> {
-    let parsed = Name::parse(name)
-        .map_err(|e| Error::invalid("topic name", name, format!("a ROS 2 topic name ({e:?})")))?;
+    let parsed = Name::parse(name).map_err(|e| {
+        ModelError::invalid("topic name", name, format!("a ROS 2 topic name ({e:?})"))
+    })?;
     node.create_topic(&parsed, M::TYPE.message_type_name(), &qos_profile(q))
-        .map_err(|e| Error::dds(&format!("creating topic {name}"), e))
+        .map_err(|e| NodeError::dds(&format!("creating topic {name}"), e))
 }
 
 /// A publisher of `M` on `name` with QoS `q`.
@@ -49,7 +51,7 @@ pub fn publisher<M: RosMessage + serde::Serialize>(
 ) -> Result<Publisher<M>> {
     let t = topic::<M>(node, name, q)?;
     node.create_publisher(&t, Some(qos_profile(q)))
-        .map_err(|e| Error::dds(&format!("creating a publisher on {name}"), e))
+        .map_err(|e| NodeError::dds(&format!("creating a publisher on {name}"), e))
 }
 
 /// A subscription to `M` on `name` with QoS `q`.
@@ -60,7 +62,7 @@ pub fn subscription<M: RosMessage + 'static>(
 ) -> Result<Subscription<M>> {
     let t = topic::<M>(node, name, q)?;
     node.create_subscription(&t, Some(qos_profile(q)))
-        .map_err(|e| Error::dds(&format!("subscribing to {name}"), e))
+        .map_err(|e| NodeError::dds(&format!("subscribing to {name}"), e))
 }
 
 /// A publisher of the table's `topic` on `name` (its default name or a remap).
@@ -89,13 +91,13 @@ impl SpinnerThread {
     pub fn start(node: &mut Node) -> Result<Self> {
         let spinner = node
             .spinner()
-            .map_err(|e| Error::dds("starting the spinner", e))?;
+            .map_err(|e| NodeError::dds("starting the spinner", e))?;
         let handle = std::thread::Builder::new()
             .name("ros-spinner".into())
             .spawn(move || {
                 let _ = futures::executor::block_on(spinner.spin());
             })
-            .map_err(|e| Error::dds("starting the spinner thread", e))?;
+            .map_err(|e| NodeError::dds("starting the spinner thread", e))?;
         Ok(SpinnerThread(Some(handle)))
     }
 

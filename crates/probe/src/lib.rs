@@ -18,8 +18,8 @@ use std::time::{Duration, Instant};
 use ros2_client::{Context, Node, NodeName, NodeOptions, Publisher};
 use serde_json::json;
 
-use gearnoise_core::error::{Error, Result};
 use gearnoise_messages::{Header, JointState, ShaftState, SurfaceProfile, Time};
+use gearnoise_node::error::{NodeError, Result};
 use gearnoise_node::topics::{advertise, wait_for_discovery, wall_ns, SpinnerThread};
 use gearnoise_node::DdsEnv;
 use gearnoise_session::session::topics::{self as table, TopicNames};
@@ -122,7 +122,7 @@ pub fn run(o: &ProbeOptions, env: DdsEnv, stop: Arc<AtomicBool>) -> Result<()> {
 /// The probe's node, `gearnoise_probe_<pid>`, reading `/rosout` when it listens.
 fn probe_node(context: &Context, o: &ProbeOptions) -> Result<Node> {
     let name = NodeName::new("/", &format!("gearnoise_probe_{}", std::process::id()))
-        .map_err(|e| Error::dds("node name", e))?;
+        .map_err(|e| NodeError::dds("node name", e))?;
     context
         .new_node(
             name,
@@ -130,7 +130,7 @@ fn probe_node(context: &Context, o: &ProbeOptions) -> Result<Node> {
                 .enable_rosout(false)
                 .read_rosout(o.listen_s > 0.0),
         )
-        .map_err(|e| Error::dds("creating the node", e))
+        .map_err(|e| NodeError::dds("creating the node", e))
 }
 
 /// What the probe publishes to and listens on.
@@ -196,7 +196,7 @@ fn publish_profile(profile: &Publisher<SurfaceProfile>, harmonic: u32) -> Result
     };
     profile
         .publish(p)
-        .map_err(|e| Error::dds("publishing the profile", e))
+        .map_err(|e| NodeError::dds("publishing the profile", e))
 }
 
 /// Publishes one SurfaceProfile with wrong array lengths (for `--bad`).

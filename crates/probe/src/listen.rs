@@ -6,10 +6,10 @@ use std::time::{Duration, Instant};
 use ros2_client::{Node, Publisher, Subscription};
 use serde_json::json;
 
-use gearnoise_core::error::Result;
 use gearnoise_messages::{
     DiagnosticArray, Float64MultiArray, HarmonicComparison, HarmonicSpl, VibrationBlock,
 };
+use gearnoise_node::error::Result;
 use gearnoise_node::topics::{publisher, subscribe, wall_ns};
 use gearnoise_session::session::topics::{self as table, TopicNames};
 

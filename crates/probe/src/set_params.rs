@@ -7,7 +7,8 @@ use ros2_client::{Client, Name, Node, Parameter, ServiceMapping, ServiceTypeName
 use serde_json::json;
 
 use gearnoise_core::config::Value;
-use gearnoise_core::error::{Error, Result};
+use gearnoise_core::error::Error;
+use gearnoise_node::error::{NodeError, Result};
 use gearnoise_node::params::to_ros;
 use gearnoise_node::topics::qos_profile;
 use gearnoise_session::session::topics::TopicQos;
@@ -32,12 +33,12 @@ pub(crate) fn client(node: &mut Node, set_node: &str) -> Result<ParamClient> {
             &format!("{}/{base}", ns.trim_end_matches('/')).replace("//", "/"),
             "set_parameters",
         )
-        .map_err(|e| Error::dds("service name", e))?,
+        .map_err(|e| NodeError::dds("service name", e))?,
         &ServiceTypeName::new("rcl_interfaces", "SetParameters"),
         sq.clone(),
         sq,
     )
-    .map_err(|e| Error::dds("parameter client", e))
+    .map_err(|e| NodeError::dds("parameter client", e))
 }
 
 /// Sets each `name=value` of `assignments` in turn, printing one line per result.

@@ -35,6 +35,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod error;
 mod format;
 mod listing;
 pub mod metadata;
@@ -45,9 +46,10 @@ mod scan;
 mod sink;
 mod writer;
 
-// The layer below, under the names the modules here use (`crate::error`, …).
-use gearnoise_core::{error, files, snippet};
+// The layer below, under the names the modules here use (`crate::files`, …).
+use gearnoise_core::{files, snippet};
 
+pub use error::RecordingError;
 pub use metadata::{BagMetadata, FileInfo, TopicMetadata, TopicWithCount};
 pub use reader::{BagMessage, BagReader, Damage, Messages, ReadOptions, TopicInfo};
 pub use recover::{recover, recover_with, reindex, RecoveryReport};

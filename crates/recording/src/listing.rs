@@ -6,7 +6,7 @@ use std::path::{Component, Path, PathBuf};
 use super::metadata::{BagMetadata, Span};
 use super::reader::Damage;
 use super::METADATA_FILE;
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 
 /// The files of the bag at `path` (a directory or one `.mcap`), in order, without duplicates,
 /// and its parsed `metadata.yaml` when it was used. Tolerant: an unreadable `metadata.yaml`,
@@ -21,7 +21,7 @@ pub(crate) fn bag_files(
         return Ok((vec![path.to_path_buf()], None));
     }
     if !path.is_dir() {
-        return Err(Error::recording(
+        return Err(RecordingError::new(
             path,
             None,
             "no such bag directory or file",
@@ -32,7 +32,7 @@ pub(crate) fn bag_files(
         match BagMetadata::read(&meta_path) {
             Ok(m) => Some(m),
             Err(e) if tolerant => {
-                damage.push(Damage::of_error(e, &meta_path));
+                damage.push(Damage::of_error(e));
                 None
             }
             Err(e) => return Err(e),
@@ -73,7 +73,7 @@ pub(crate) fn bag_files(
         return Ok((listed, Some(m)));
     }
     if !tolerant {
-        return Err(Error::recording(
+        return Err(RecordingError::new(
             &missing[0],
             None,
             "listed in metadata.yaml but missing",
@@ -102,7 +102,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// Lists `*.mcap` in `dir`, ordered by the split index of `<name>_<i>.mcap`, then by name.
 pub(crate) fn mcap_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let rd = std::fs::read_dir(dir)
-        .map_err(|e| Error::recording(dir, None, format!("cannot list: {e}")))?;
+        .map_err(|e| RecordingError::new(dir, None, format!("cannot list: {e}")))?;
     let mut v: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "mcap"))

@@ -14,7 +14,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 
 /// rosbag2 metadata format version written (rosbags accepts up to 9; 8 added `ros_distro`).
 pub const FORMAT_VERSION: u32 = 8;
@@ -206,21 +206,21 @@ impl BagMetadata {
     /// Parses `metadata.yaml` text; `path` names the file in errors.
     pub fn from_yaml(text: &str, path: &Path) -> Result<Self> {
         crate::files::check_yaml_depth(text).map_err(|e| {
-            Error::recording(path, None, format!("not a rosbag2 metadata file: {e}"))
+            RecordingError::new(path, None, format!("not a rosbag2 metadata file: {e}"))
         })?;
         let doc: MetadataFile = serde_norway::from_str(text).map_err(|e| {
-            Error::recording(path, None, format!("not a rosbag2 metadata file: {e}"))
+            RecordingError::new(path, None, format!("not a rosbag2 metadata file: {e}"))
         })?;
         let info = doc.rosbag2_bagfile_information;
         if !(1..=9).contains(&info.version) {
-            return Err(Error::recording(
+            return Err(RecordingError::new(
                 path,
                 None,
                 format!("version {}: accepted 1 to 9 (rosbag2)", info.version),
             ));
         }
         if info.storage_identifier != "mcap" {
-            return Err(Error::recording(
+            return Err(RecordingError::new(
                 path,
                 None,
                 format!(
@@ -235,7 +235,7 @@ impl BagMetadata {
     /// Reads and parses `<dir>/metadata.yaml`.
     pub fn read(path: &Path) -> Result<Self> {
         let text = crate::files::read_text(path, MAX_METADATA_BYTES)
-            .map_err(|e| Error::recording(path, None, format!("cannot read: {e}")))?;
+            .map_err(|e| RecordingError::new(path, None, format!("cannot read: {e}")))?;
         Self::from_yaml(&text, path)
     }
 
@@ -248,7 +248,7 @@ impl BagMetadata {
             .map_err(|e| {
                 // A failed rename (e.g. metadata.yaml is a directory) leaves no temporary behind.
                 let _ = std::fs::remove_file(&tmp);
-                Error::recording(path, None, format!("cannot write: {e}"))
+                RecordingError::new(path, None, format!("cannot write: {e}"))
             })
     }
 }

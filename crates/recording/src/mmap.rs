@@ -5,7 +5,7 @@ use std::path::Path;
 
 pub(crate) use mapped_file::Mmap;
 
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 
 /// Maps `path` read-only; an empty file yields `None`.
 ///
@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 /// recording is read through its own writer, never through a map).
 pub(crate) fn map(path: &Path) -> Result<Option<Mmap>> {
     mapped_file::map(path)
-        .map_err(|e| Error::recording(path, None, format!("cannot memory-map: {e}")))
+        .map_err(|e| RecordingError::new(path, None, format!("cannot memory-map: {e}")))
 }
 
 /// Drops the pages of `len` bytes at `offset` from the resident set (they are

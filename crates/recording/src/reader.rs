@@ -12,7 +12,7 @@ use super::format::{self, ChunkRef, FileIndex};
 use super::metadata::BagMetadata;
 use super::scan;
 use super::{ACCEPTED_SCHEMA_ENCODINGS, MESSAGE_ENCODING, QOS_KEY};
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 
 /// How to treat damage.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -36,24 +36,12 @@ pub struct Damage {
 }
 
 impl Damage {
-    /// The damage an error describes: its file, offset and reason (`path` for errors that name
-    /// no file), so that the file is not named twice.
-    pub(crate) fn of_error(e: Error, path: &Path) -> Self {
-        match e {
-            Error::Recording {
-                path,
-                offset,
-                reason,
-            } => Damage {
-                path: path.into(),
-                offset,
-                reason,
-            },
-            other => Damage {
-                path: path.to_path_buf(),
-                offset: None,
-                reason: other.to_string(),
-            },
+    /// The damage an error describes: its file, offset and reason.
+    pub(crate) fn of_error(e: RecordingError) -> Self {
+        Damage {
+            path: e.path.into(),
+            offset: e.offset,
+            reason: e.reason,
         }
     }
 }
@@ -144,7 +132,7 @@ impl BagReader {
         let mut damage = Vec::new();
         let (paths, metadata) = super::listing::bag_files(path, tolerant, &mut damage)?;
         if paths.is_empty() {
-            return Err(Error::recording(path, None, "no .mcap files in the bag"));
+            return Err(RecordingError::new(path, None, "no .mcap files in the bag"));
         }
         let mut reader = BagReader {
             files: Vec::new(),
@@ -168,7 +156,7 @@ impl BagReader {
             };
             let f = &files[i];
             if !tolerant {
-                return Err(Error::recording(&f.path, None, reason));
+                return Err(RecordingError::new(&f.path, None, reason));
             }
             reader.damage.push(Damage {
                 path: f.path.clone(),
@@ -188,7 +176,7 @@ impl BagReader {
     fn index_file(&mut self, path: PathBuf) -> Result<BagFile> {
         let map = super::mmap::map(&path)?;
         let buf = map.as_deref().unwrap_or(&[]);
-        let err = |(o, r): format::Problem| Error::recording(&path, Some(o), r);
+        let err = |(o, r): format::Problem| RecordingError::new(&path, Some(o), r);
         let mut release = |o: usize, l: usize| {
             if let Some(m) = &map {
                 super::mmap::release(m, o as u64, l as u64);
@@ -246,7 +234,7 @@ impl BagReader {
         let mut channels = HashMap::new();
         for (&id, c) in &index.channels {
             let at = |r: String| {
-                Error::recording(
+                RecordingError::new(
                     path,
                     Some(c.offset),
                     format!("channel {id} `{}`: {r}", c.topic),
@@ -263,7 +251,7 @@ impl BagReader {
             };
             if c.topic.is_empty() || s.name.is_empty() {
                 // The output writer refuses these too: name the input channel here.
-                return Err(Error::recording(
+                return Err(RecordingError::new(
                     path,
                     Some(c.offset),
                     format!(
@@ -273,7 +261,7 @@ impl BagReader {
                 ));
             }
             if !ACCEPTED_SCHEMA_ENCODINGS.contains(&s.encoding.as_str()) {
-                return Err(Error::recording(
+                return Err(RecordingError::new(
                     path,
                     Some(s.offset),
                     format!(
@@ -480,7 +468,7 @@ impl Messages<'_> {
                 });
                 return Ok(());
             }
-            Err((o, r)) => return Err(Error::recording(&f.path, Some(o), r)),
+            Err((o, r)) => return Err(RecordingError::new(&f.path, Some(o), r)),
         };
         // The messages are copies: the chunk's pages of the map are no longer needed.
         f.release_block(chunk);
@@ -495,7 +483,7 @@ impl Messages<'_> {
                     });
                     continue;
                 }
-                return Err(Error::recording(&f.path, Some(chunk.offset), reason));
+                return Err(RecordingError::new(&f.path, Some(chunk.offset), reason));
             };
             self.heap.push(Reverse(Pending {
                 log_time: h.log_time,

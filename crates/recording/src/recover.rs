@@ -6,7 +6,7 @@ use super::metadata::{BagMetadata, TopicMetadata, TopicWithCount};
 use super::reader::{BagReader, Damage, ReadOptions};
 use super::writer::{payload_problem, BagWriter, TopicSpec, WriterOptions};
 use super::{MESSAGE_ENCODING, METADATA_FILE, ROSBAG2_METADATA_RECORD};
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 
 /// What [`recover`] salvaged.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,7 +71,7 @@ pub fn recover_with(
             .topics()
             .iter()
             .position(|t| std::sync::Arc::ptr_eq(t, &m.topic))
-            .ok_or_else(|| Error::recording(input, None, "message of an unlisted topic"))?;
+            .ok_or_else(|| RecordingError::new(input, None, "message of an unlisted topic"))?;
         // A message the writer would refuse is lost, not the end of the recovery.
         if let Some(problem) = payload_problem(&m.data) {
             let (path, offset) = iter.source().map_or((input, None), |(p, o)| (p, Some(o)));
@@ -107,11 +107,11 @@ pub fn recover_with(
 pub fn reindex(dir: impl AsRef<Path>) -> Result<(BagMetadata, Vec<Damage>)> {
     let dir = dir.as_ref();
     if !dir.is_dir() {
-        return Err(Error::recording(dir, None, "not a bag directory"));
+        return Err(RecordingError::new(dir, None, "not a bag directory"));
     }
     let files = super::listing::mcap_files(dir)?;
     if files.is_empty() {
-        return Err(Error::recording(dir, None, "no .mcap files to index"));
+        return Err(RecordingError::new(dir, None, "no .mcap files to index"));
     }
     let mut spans = Vec::new();
     let mut topics: Vec<TopicWithCount> = Vec::new();

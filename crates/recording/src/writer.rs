@@ -17,7 +17,7 @@ use super::{
     MESSAGE_ENCODING, METADATA_FILE, PROFILE, QOS_KEY, ROSBAG2_METADATA_RECORD, ROS_DISTRO,
     ROS_DISTRO_KEY, SCHEMA_ENCODING, SERIALIZED_METADATA_KEY,
 };
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 
 /// A topic to record: everything the bag stores about it besides the messages.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -159,17 +159,18 @@ impl BagWriter {
         let dir = dir.as_ref().to_path_buf();
         if dir.exists() {
             let mut entries = std::fs::read_dir(&dir)
-                .map_err(|e| Error::recording(&dir, None, format!("cannot list: {e}")))?;
+                .map_err(|e| RecordingError::new(&dir, None, format!("cannot list: {e}")))?;
             if entries.next().is_some() {
-                return Err(Error::recording(
+                return Err(RecordingError::new(
                     &dir,
                     None,
                     "bag directory exists and is not empty",
                 ));
             }
         }
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| Error::recording(&dir, None, format!("cannot create directory: {e}")))?;
+        std::fs::create_dir_all(&dir).map_err(|e| {
+            RecordingError::new(&dir, None, format!("cannot create directory: {e}"))
+        })?;
         let name = match &options.name {
             Some(n) => n.clone(),
             None => dir
@@ -318,7 +319,7 @@ impl BagWriter {
         f.mcap
             .write_to_known_channel(&header, payload)
             .map_err(|e| {
-                Error::recording(
+                RecordingError::new(
                     &f.path,
                     Some(f.len.load(Ordering::Relaxed)),
                     format!("cannot write message: {e}"),
@@ -365,7 +366,7 @@ impl BagWriter {
     pub fn flush(&mut self) -> Result<()> {
         if let Some(f) = &mut self.file {
             f.mcap.flush().map_err(|e| {
-                Error::recording(
+                RecordingError::new(
                     &f.path,
                     Some(f.len.load(Ordering::Relaxed)),
                     format!("cannot flush: {e}"),
@@ -424,10 +425,10 @@ impl BagWriter {
         self.options.flush_interval.as_nanos().min(u64::MAX as u128) as u64
     }
 
-    fn err(&self, reason: impl ToString) -> Error {
+    fn err(&self, reason: impl ToString) -> RecordingError {
         match &self.file {
-            Some(f) => Error::recording(&f.path, Some(f.len.load(Ordering::Relaxed)), reason),
-            None => Error::recording(&self.dir, None, reason),
+            Some(f) => RecordingError::new(&f.path, Some(f.len.load(Ordering::Relaxed)), reason),
+            None => RecordingError::new(&self.dir, None, reason),
         }
     }
 
@@ -466,7 +467,7 @@ impl BagWriter {
                     }
                     _ => e.to_string(),
                 };
-                Error::recording(&path, None, format!("cannot create: {why}"))
+                RecordingError::new(&path, None, format!("cannot create: {why}"))
             })?;
         let len = Arc::new(AtomicU64::new(0));
         let sink = SizedFile {
@@ -488,7 +489,7 @@ impl BagWriter {
             .compression_threads(o.compression_threads)
             .chunk_size(Some(o.chunk_size.max(1)));
         let mcap = opts.create(sink).map_err(|e| {
-            Error::recording(&path, Some(0), format!("cannot start MCAP file: {e}"))
+            RecordingError::new(&path, Some(0), format!("cannot start MCAP file: {e}"))
         })?;
         let mut f = OpenFile {
             name,
@@ -508,7 +509,7 @@ impl BagWriter {
                 metadata: metadata.clone(),
             };
             f.mcap.write_metadata(&record).map_err(|e| {
-                Error::recording(
+                RecordingError::new(
                     &f.path,
                     Some(f.len.load(Ordering::Relaxed)),
                     format!("cannot write metadata record `{name}`: {e}"),
@@ -537,7 +538,7 @@ impl BagWriter {
                         spec.schema_text.as_bytes(),
                     )
                     .map_err(|e| {
-                        Error::recording(
+                        RecordingError::new(
                             &f.path,
                             at,
                             format!("cannot add schema `{}`: {e}", spec.type_name),
@@ -552,7 +553,7 @@ impl BagWriter {
             .mcap
             .add_channel(schema, &spec.topic, MESSAGE_ENCODING, &metadata)
             .map_err(|e| {
-                Error::recording(
+                RecordingError::new(
                     &f.path,
                     at,
                     format!("cannot add channel `{}`: {e}", spec.topic),
@@ -577,18 +578,19 @@ impl BagWriter {
             ]),
         };
         f.mcap.write_metadata(&record).map_err(|e| {
-            Error::recording(
+            RecordingError::new(
                 &f.path,
                 at(&f),
                 format!("cannot write rosbag2 metadata record: {e}"),
             )
         })?;
-        f.mcap
-            .finish()
-            .map_err(|e| Error::recording(&f.path, at(&f), format!("cannot write summary: {e}")))?;
+        f.mcap.finish().map_err(|e| {
+            RecordingError::new(&f.path, at(&f), format!("cannot write summary: {e}"))
+        })?;
         let mut sink = f.mcap.into_inner();
-        sink.flush()
-            .map_err(|e| Error::recording(&f.path, Some(sink.pos), format!("cannot flush: {e}")))?;
+        sink.flush().map_err(|e| {
+            RecordingError::new(&f.path, Some(sink.pos), format!("cannot flush: {e}"))
+        })?;
         self.stats.flushed_messages = self.stats.messages;
         self.closed.push((f.name, f.span));
         Ok(())

@@ -10,11 +10,14 @@
 pub mod compare;
 pub mod demo;
 pub mod diagnostics;
+pub mod error;
 pub mod pipeline;
 pub mod session;
 
 // The layers below, under the names the modules here use (`crate::config`, …).
-use gearnoise_core::{config, error, files, snippet, Error, Result};
+use gearnoise_core::{config, files, snippet};
 use gearnoise_messages as messages;
 use gearnoise_model::{acoustics, dynamics, excitation, gear};
 use gearnoise_recording as recording;
+
+pub use error::SessionError;

@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use gearnoise_core::config::ParamSet;
-use gearnoise_core::error::Result;
 use gearnoise_recording::BagReader;
+use gearnoise_session::error::Result;
 
 use crate::columns::Table;
 

@@ -6,11 +6,11 @@
 use std::path::Path;
 
 use arrow_array::RecordBatch;
-use gearnoise_core::error::{Error, Result};
 use gearnoise_messages::types::{HARMONIC_SPL, VIBRATION_BLOCK};
 use gearnoise_messages::{from_cdr_payload, HarmonicSpl, VibrationBlock};
 use gearnoise_recording::BagReader;
 use gearnoise_session::compare::{read_streams, Request, Sampling, Scaling, StreamSpec};
+use gearnoise_session::error::{Error, RecordingError, Result};
 
 use crate::columns::Table;
 use crate::harmonics::finish;
@@ -31,10 +31,11 @@ pub fn topic_table(bag: &Path, topic: &str) -> Result<RecordBatch> {
             "{topic}: no such topic in {}; accepted one of [{}] or TOPIC:FIELD",
             bag.display(),
             names.join(", ")
-        )));
+        ))
+        .into());
     };
     let decode_error = |log_time: u64, e: &dyn std::fmt::Display| {
-        Error::recording(bag, None, format!("{topic} at log time {log_time} ns: {e}"))
+        RecordingError::new(bag, None, format!("{topic} at log time {log_time} ns: {e}"))
     };
     let mut t = Table::default();
     let mut index = 0u32;
@@ -44,7 +45,8 @@ pub fn topic_table(bag: &Path, topic: &str) -> Result<RecordBatch> {
             "{topic}: type {ty}: accepted {} or {} by topic name, any other type as TOPIC:FIELD",
             VIBRATION_BLOCK.ros2_name(),
             HARMONIC_SPL.ros2_name()
-        )));
+        ))
+        .into());
     }
     for m in reader.messages() {
         let m = m?;
@@ -62,7 +64,7 @@ pub fn topic_table(bag: &Path, topic: &str) -> Result<RecordBatch> {
         }
         index += 1;
     }
-    finish(t)
+    Ok(finish(t)?)
 }
 
 fn log_time(t: &mut Table, ns: u64) {
@@ -138,5 +140,5 @@ fn field_table(bag: &Path, spec: &str) -> Result<RecordBatch> {
             }
         }
     }
-    finish(t)
+    Ok(finish(t)?)
 }

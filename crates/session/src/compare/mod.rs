@@ -77,14 +77,19 @@ pub enum CompareError {
     Option(String),
     /// The bag could not be read.
     #[error(transparent)]
-    Bag(#[from] crate::Error),
+    Bag(#[from] crate::error::RecordingError),
+    /// The model refused the parameters of the replayed prediction.
+    #[error(transparent)]
+    Model(#[from] crate::error::Error),
 }
 
-impl From<CompareError> for crate::Error {
-    fn from(e: CompareError) -> Self {
+impl From<crate::SessionError> for CompareError {
+    /// A replay's error (`compare --replay`) as the comparison's.
+    fn from(e: crate::SessionError) -> Self {
         match e {
-            CompareError::Bag(inner) => inner,
-            other => crate::Error::Unsupported(other.to_string()),
+            crate::SessionError::Model(e) => CompareError::Model(e),
+            crate::SessionError::Recording(e) => CompareError::Bag(e),
+            crate::SessionError::Compare(e) => e,
         }
     }
 }

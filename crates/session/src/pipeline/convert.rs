@@ -97,14 +97,14 @@ pub fn harmonic_spl(r: &HarmonicReport) -> HarmonicSpl {
 pub fn surface_from_profile(
     base: &crate::config::ParamSet,
     msg: &crate::messages::SurfaceProfile,
-) -> crate::Result<crate::excitation::ToothSurface> {
+) -> gearnoise_core::Result<crate::excitation::ToothSurface> {
     use crate::excitation::undulation::ToothTraces;
     use crate::excitation::{Coordinate, GearSide, ToothSurface};
     let side = match msg.gear {
         crate::messages::SurfaceProfile::PINION => GearSide::Pinion,
         crate::messages::SurfaceProfile::GEAR => GearSide::Gear,
         other => {
-            return Err(crate::Error::invalid(
+            return Err(crate::error::Error::invalid(
                 "gear",
                 other,
                 "0 (pinion) or 1 (gear)",
@@ -152,7 +152,7 @@ pub fn surface_from_profile(
     let n = msg.trace_tooth.len();
     let param = format!("undulation.{g}.trace_file");
     if msg.trace_coordinate_mm.len() != n || msg.trace_deviation_um.len() != n {
-        return Err(crate::Error::invalid(
+        return Err(crate::error::Error::invalid(
             "trace_coordinate_mm/trace_deviation_um",
             format!(
                 "{}/{} values",
@@ -166,7 +166,7 @@ pub fn surface_from_profile(
     for i in 0..n {
         let tooth = msg.trace_tooth[i] as usize;
         let slot = per_tooth.get_mut(tooth).ok_or_else(|| {
-            crate::Error::invalid(
+            crate::error::Error::invalid(
                 "trace_tooth",
                 tooth,
                 format!("a tooth index in [0, {})", teeth),

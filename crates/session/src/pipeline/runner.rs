@@ -14,8 +14,8 @@ use crate::dynamics::simulator::{
     MAX_STEP_SECONDS,
 };
 use crate::dynamics::GearSystem;
-use crate::error::Result;
 use crate::excitation::{GearSide, ToothSurface};
+use gearnoise_core::Result;
 
 /// Settings of the block loop.
 #[derive(Debug, Clone, PartialEq)]

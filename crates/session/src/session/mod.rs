@@ -59,7 +59,7 @@ pub struct SessionSettings {
 impl SessionSettings {
     /// The settings the `node.*` parameters (and `analysis.harmonics`,
     /// `analysis.steps_per_cycle`, `analysis.max_step_us`) describe.
-    pub fn from_params(p: &Params) -> Result<Self> {
+    pub fn from_params(p: &Params) -> gearnoise_core::Result<Self> {
         let node = &p.node;
         let rate = node.sample_rate_hz;
         let block_s = node.block_duration_ms * 1e-3;

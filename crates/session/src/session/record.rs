@@ -10,7 +10,7 @@ use super::topics::{self, Topic, TopicNames, TopicQos};
 use super::{Emitted, Input, Output, Received};
 use crate::config::choice::Compression;
 use crate::config::ParamSet;
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 use crate::messages::{ros2msg_schema, to_cdr_payload, Clock, DiagnosticArray, RosMessage, Time};
 use crate::recording::{BagSummary, BagWriter, Split, TopicId, TopicSpec, WriterOptions};
 
@@ -100,7 +100,7 @@ pub fn writer_options(params: &ParamSet, node: Option<&str>) -> Result<WriterOpt
 /// The bag topic `topic` of type `type_name` (`pkg/msg/Type`) with its schema.
 fn spec_of(type_name: &str, topic: &str, qos: TopicQos) -> Result<TopicSpec> {
     let schema_text = ros2msg_schema(type_name)
-        .map_err(|e| Error::recording(topic, None, format!("schema of {type_name}: {e}")))?;
+        .map_err(|e| RecordingError::new(topic, None, format!("schema of {type_name}: {e}")))?;
     Ok(TopicSpec {
         topic: topic.to_string(),
         type_name: type_name.to_string(),
@@ -259,7 +259,7 @@ impl SessionRecorder {
                 .writer
                 .as_ref()
                 .map_or(Path::new("live view"), |w| w.dir());
-            Error::recording(dir, None, e.to_string())
+            RecordingError::new(dir, None, e.to_string())
         })?;
         self.write(topic, log_ns, stamp_ns(stamp), payload)
     }
@@ -319,7 +319,7 @@ impl SessionRecorder {
 
     /// Close the open chunk if it is older than the flush interval at `now_ns`
     /// (call it periodically, so that a quiet recording is flushed too).
-    pub fn flush_due(&mut self, now_ns: u64) -> Result<()> {
+    pub fn flush_due(&mut self, now_ns: u64) -> std::result::Result<(), RecordingError> {
         match self.writer.as_mut() {
             Some(w) => w.flush_due(now_ns),
             None => Ok(()),
@@ -333,14 +333,14 @@ impl SessionRecorder {
 
     /// Finish the files and write `metadata.yaml` (None without a bag); the tap
     /// is dropped, which ends its stream.
-    pub fn close(self) -> Result<Option<BagSummary>> {
+    pub fn close(self) -> std::result::Result<Option<BagSummary>, RecordingError> {
         self.writer.map(BagWriter::finish).transpose()
     }
 
     /// [`Self::close`] of a recorder made with a bag.
-    pub fn finish(self) -> Result<BagSummary> {
+    pub fn finish(self) -> std::result::Result<BagSummary, RecordingError> {
         let Some(writer) = self.writer else {
-            return Err(Error::recording("live view", None, "no bag to finish"));
+            return Err(RecordingError::new("live view", None, "no bag to finish"));
         };
         writer.finish()
     }

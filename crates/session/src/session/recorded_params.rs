@@ -19,7 +19,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::config::ParamSet;
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result};
 use crate::messages::{from_cdr_payload, ros2msg_schema, to_cdr_payload, StringMsg};
 use crate::recording::{BagReader, ReadOptions, TopicSpec};
 
@@ -56,7 +56,7 @@ pub fn parameters_record(
 /// The [`PARAMETERS_TOPIC`] message holding `record` (a [`parameters_record`]
 /// map): its topic and CDR payload.
 pub fn parameters_message(record: &BTreeMap<String, String>) -> Result<(TopicSpec, Vec<u8>)> {
-    let fail = |e: String| Error::recording(PARAMETERS_TOPIC, None, e);
+    let fail = |e: String| RecordingError::new(PARAMETERS_TOPIC, None, e);
     let data = serde_norway::to_string(record).map_err(|e| fail(e.to_string()))?;
     let type_name = super::topics::PARAMETERS.type_name();
     let spec = TopicSpec {
@@ -145,7 +145,7 @@ fn topic_record(reader: &BagReader) -> Result<Option<BTreeMap<String, String>>> 
     }
     let bag = reader.files().first().map(|p| p.to_path_buf());
     let fail = |reason: String| {
-        Error::recording(
+        RecordingError::new(
             bag.as_deref().unwrap_or(Path::new(PARAMETERS_TOPIC)),
             None,
             format!(
@@ -160,10 +160,10 @@ fn topic_record(reader: &BagReader) -> Result<Option<BTreeMap<String, String>>> 
             continue;
         }
         if m.data.len() > MAX_PARAMETERS_TEXT_BYTES + 16 {
-            return Err(fail(format!("a message of {} bytes", m.data.len())));
+            return Err(fail(format!("a message of {} bytes", m.data.len())).into());
         }
         let text: StringMsg = from_cdr_payload(&m.data).map_err(|e| fail(e.to_string()))?;
-        return record_of_text(&text.data).map(Some).map_err(fail);
+        return Ok(record_of_text(&text.data).map(Some).map_err(fail)?);
     }
     Ok(None)
 }
@@ -204,7 +204,7 @@ pub fn apply_recorded(params: &mut ParamSet, reader: &BagReader, input: &Path) -
         return Ok(false);
     };
     let fail = |reason: String| {
-        Error::recording(
+        RecordingError::new(
             input,
             None,
             format!(
@@ -219,7 +219,8 @@ pub fn apply_recorded(params: &mut ParamSet, reader: &BagReader, input: &Path) -
         other => {
             return Err(fail(format!(
                 "{VERSION_KEY} {other:?}, accepted: {PARAMETERS_FORMAT_VERSION:?}"
-            )))
+            ))
+            .into())
         }
     }
     for (name, value) in record
@@ -263,7 +264,7 @@ pub fn check_recorded_files(
                 continue;
             }
         }
-        return Err(Error::recording(
+        return Err(RecordingError::new(
             input,
             None,
             format!(
@@ -271,7 +272,8 @@ pub fn check_recorded_files(
                  with --allow-recorded-files (or give `{name}` with --set or --config)",
                 crate::files::snippet(value)
             ),
-        ));
+        )
+        .into());
     }
     Ok(())
 }

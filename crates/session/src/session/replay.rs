@@ -19,7 +19,7 @@ use super::{Emitted, Input, InputKind, Received, Session};
 use crate::compare::signal::log_time_ns;
 use crate::config::ParamSet;
 use crate::dynamics::simulator::BuildClock;
-use crate::error::{Error, Result};
+use crate::error::{RecordingError, Result, SessionError};
 use crate::messages::{JointState, MsgSet, RosMessage, ShaftState, Time};
 use crate::recording::{BagReader, BagSummary, ReadOptions};
 
@@ -92,7 +92,7 @@ fn measured_topic_of(
 /// or JointState messages), or whose input topics carry a schema that does
 /// not encode like gearnoise's (the payloads would be misread).
 fn check_inputs(reader: &BagReader, input: &Path, measured: Option<&str>) -> Result<()> {
-    let fail = |reason: String| Err(Error::recording(input, None, reason));
+    let fail = |reason: String| Err(RecordingError::new(input, None, reason).into());
     let drive = reader.topics().iter().any(|t| {
         matches!(
             InputKind::of_type(&t.type_name),
@@ -106,7 +106,7 @@ fn check_inputs(reader: &BagReader, input: &Path, measured: Option<&str>) -> Res
             JointState::TYPE.ros2_name()
         ));
     }
-    let ours = MsgSet::embedded().map_err(|e| Error::recording(input, None, e.to_string()))?;
+    let ours = MsgSet::embedded().map_err(|e| RecordingError::new(input, None, e.to_string()))?;
     for t in reader.topics() {
         let is_input =
             InputKind::of_type(&t.type_name).is_some() || measured == Some(t.topic.as_str());
@@ -146,7 +146,7 @@ pub fn feed(
     until_ns: u64,
     mut on_output: impl FnMut(&Emitted),
 ) -> Result<Option<(u64, u64)>> {
-    let mut failed: Option<Error> = None;
+    let mut failed: Option<SessionError> = None;
     let mut sink = |e: Emitted, rec: &mut Option<&mut SessionRecorder>| {
         if let Some(r) = rec.as_mut() {
             if let Err(err) = r.output(&e, e.at_ns) {
@@ -177,7 +177,10 @@ pub fn feed(
 /// Opens a bag (directory or `.mcap`) for replay: strictly, so that damage is
 /// an error naming the file and offset (`recover` salvages a damaged bag).
 pub fn open_for_replay(input: &Path) -> Result<BagReader> {
-    BagReader::open_with(input, ReadOptions { tolerant: false })
+    Ok(BagReader::open_with(
+        input,
+        ReadOptions { tolerant: false },
+    )?)
 }
 
 /// Replay the bag (directory or `.mcap`) at `input` with `params`; every output
@@ -267,7 +270,7 @@ pub fn replay_with(
                 let topic = measured.as_deref().unwrap_or(&c.topic);
                 rec.add_measured(topic, &c.type_name)?;
             }
-            Ok::<_, Error>(rec)
+            Ok::<_, SessionError>(rec)
         })
         .transpose()?;
     if let Some(rec) = recorder.as_ref().filter(|_| !wait.is_zero()) {
@@ -356,7 +359,7 @@ fn run_inputs(
         }
         let msg = match msg {
             Ok(m) => m,
-            Err(e) => return Some(Err(e)),
+            Err(e) => return Some(Err(e.into())),
         };
         pace(msg.log_time);
         if measured == Some(msg.topic.topic.as_str()) {
@@ -381,7 +384,7 @@ fn run_inputs(
                     input,
                 })
                 .map_err(|e| {
-                    Error::recording(
+                    RecordingError::new(
                         input,
                         None,
                         format!(
@@ -389,6 +392,7 @@ fn run_inputs(
                             msg.topic.topic, msg.log_time
                         ),
                     )
+                    .into()
                 }),
         )
     });
