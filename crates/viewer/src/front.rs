@@ -19,6 +19,9 @@ use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::Semaphore;
 
+/// Server → client bytes relayed per read (a batch of messages of every topic).
+const DOWNSTREAM_BUFFER: usize = 256 * 1024;
+
 /// Bounds on the live view's clients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Limits {
@@ -107,8 +110,20 @@ async fn relay(client: TcpStream, backend: SocketAddr, limits: Limits) -> bool {
         }
     };
     let downstream = async {
-        let _ = tokio::io::copy(&mut server_rx, &mut client_tx).await;
-        true
+        // One read takes what the server wrote since the last (the sender thread logs a
+        // batch at a time): one write and one wake-up of the viewer per batch, not per
+        // message (tokio::io::copy's 8 KiB buffer cuts a 37 KB block in five).
+        let mut buf = vec![0u8; DOWNSTREAM_BUFFER];
+        loop {
+            match server_rx.read(&mut buf).await {
+                Ok(0) | Err(_) => return true,
+                Ok(n) => {
+                    if client_tx.write_all(&buf[..n]).await.is_err() {
+                        return true;
+                    }
+                }
+            }
+        }
     };
     tokio::select! {
         within = upstream => within,

@@ -11,10 +11,10 @@
 //!   schema encoding `ros2msg` with the bag's schema text, the bag's payload bytes,
 //!   the bag's log time as timestamp. It never blocks: messages go to a bounded queue
 //!   ([`QUEUE_MESSAGES`]) with `try_send`, and what does not fit is counted as dropped;
-//! - a sender thread takes them from the queue and logs them to the SDK (which queues
-//!   them per subscribed client), with the [`derived`] channels: JSON twins of the
-//!   harmonic levels and the comparison, and `/gearnoise/log` (`foxglove.Log`) from
-//!   `/diagnostics`.
+//! - a sender thread takes them from the queue in batches ([`BATCH`]) and logs them to
+//!   the SDK (which queues them per subscribed client), with the [`derived`] channels:
+//!   JSON twins of the harmonic levels and the comparison, and `/gearnoise/log`
+//!   (`foxglove.Log`) from `/diagnostics`.
 //!
 //! Nothing a client sends reaches the session: the server offers no client publishing,
 //! services or parameters.
@@ -47,6 +47,11 @@ use gearnoise_messages as messages;
 /// Messages queued between the session's thread and the sender thread (about 1 s of
 /// every topic at 51.2 kHz in 10 ms blocks with 1 kHz drive input).
 pub const QUEUE_MESSAGES: usize = 2048;
+/// How long the sender thread lets messages gather after the first of a batch (five
+/// blocks): the viewer sees a message up to this much later. The cost of the live view
+/// is per wake-up, not per byte (docs/live-view.md, measured cost): one per message
+/// cost about a third of a block's CPU, one per 50 ms a tenth.
+pub const BATCH: Duration = Duration::from_millis(50);
 /// How long the server stays up after the last message when viewers are connected, so
 /// that their queues empty before the connections close.
 pub const LINGER: Duration = Duration::from_secs(1);
@@ -307,28 +312,52 @@ struct Served {
     derived: Option<Arc<Derived>>,
 }
 
-/// The sender thread: queue → SDK channels, until [`Item::End`].
+/// The sender thread: queue → SDK channels, until [`Item::End`], in batches: it waits
+/// for a first item, lets [`BATCH`] pass, then takes everything queued. The session's
+/// thread wakes it (a futex call) only for that first item, and the server's thread, the
+/// front door's relay and the viewer wake once for the batch instead of once a message.
 fn send_all(ctx: &Arc<Context>, rx: Receiver<Item>) {
-    // Per tap, its topics in order; channels by topic name, shared between taps.
-    let mut taps: std::collections::HashMap<u64, Vec<Arc<Served>>> = Default::default();
-    let mut by_topic: std::collections::HashMap<String, Arc<Served>> = Default::default();
-    while let Ok(item) = rx.recv() {
+    let mut sender = Sender::default();
+    while let Ok(first) = rx.recv() {
+        std::thread::sleep(BATCH);
+        for item in std::iter::once(first).chain(rx.try_iter()) {
+            if !sender.handle(ctx, item) {
+                return;
+            }
+        }
+    }
+}
+
+/// The sender thread's channels.
+#[derive(Default)]
+struct Sender {
+    /// Per tap, its topics in order.
+    taps: std::collections::HashMap<u64, Vec<Arc<Served>>>,
+    /// Channels by topic name, shared between taps.
+    by_topic: std::collections::HashMap<String, Arc<Served>>,
+}
+
+impl Sender {
+    /// Serves one item; false at [`Item::End`].
+    fn handle(&mut self, ctx: &Arc<Context>, item: Item) -> bool {
         match item {
             Item::Topic(tap, spec) => {
-                let served = match by_topic.get(&spec.topic) {
+                let served = match self.by_topic.get(&spec.topic) {
                     Some(s) => s.clone(),
                     None => {
-                        let Some(s) = serve(ctx, &spec) else { continue };
+                        let Some(s) = serve(ctx, &spec) else {
+                            return true;
+                        };
                         let s = Arc::new(s);
-                        by_topic.insert(spec.topic.clone(), s.clone());
+                        self.by_topic.insert(spec.topic.clone(), s.clone());
                         s
                     }
                 };
-                taps.entry(tap).or_default().push(served);
+                self.taps.entry(tap).or_default().push(served);
             }
             Item::Message(tap, index, log_ns, payload) => {
-                let Some(s) = taps.get(&tap).and_then(|t| t.get(index)) else {
-                    continue;
+                let Some(s) = self.taps.get(&tap).and_then(|t| t.get(index)) else {
+                    return true;
                 };
                 let meta = PartialMetadata {
                     log_time: Some(log_ns),
@@ -338,8 +367,9 @@ fn send_all(ctx: &Arc<Context>, rx: Receiver<Item>) {
                     d.log(&payload, log_ns);
                 }
             }
-            Item::End => break,
+            Item::End => return false,
         }
+        true
     }
 }
 
