@@ -4,25 +4,26 @@
 //!
 //! Shared by the seeded smoke run (`tests/fuzz`) and the coverage-guided libFuzzer targets
 //! (`fuzz/fuzz_targets`, one per harness): the includer defines `REPO_ROOT`, the
-//! repository's root folder.
+//! repository's root folder. They use the layer crates they test (crates/*), not the
+//! application, so the instrumented build of `fuzz/` compiles no DDS, Arrow or Parquet.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use gearnoise::acoustics::{Axis, TransferFunction};
-use gearnoise::config::ParamSet;
-use gearnoise::excitation::stiffness::StiffnessTable;
-use gearnoise::excitation::undulation::ToothTraces;
-use gearnoise::excitation::MeshModel;
-use gearnoise::recording::{recover_with, BagMetadata, BagReader, ReadOptions, WriterOptions};
-use gearnoise::ros::cdr_extract::Extractor;
-use gearnoise::ros::messages::{GEARNOISE_TYPES, STANDARD_TYPES};
-use gearnoise::ros::{
+use gearnoise_core::config::ParamSet;
+use gearnoise_messages::cdr_extract::Extractor;
+use gearnoise_messages::types::{GEARNOISE_TYPES, STANDARD_TYPES};
+use gearnoise_messages::{
     decode_payload, from_cdr_payload, to_cdr_payload, AccelStamped, DiagnosticArray,
     DiagnosticStatus, Float64MultiArray, HarmonicSpl, Header, Imu, JointState, KeyValue, MsgSet,
     ShaftState, SurfaceProfile, Time, VibrationBlock,
 };
-use gearnoise::session::InputKind;
+use gearnoise_model::acoustics::{Axis, TransferFunction};
+use gearnoise_model::excitation::stiffness::StiffnessTable;
+use gearnoise_model::excitation::undulation::ToothTraces;
+use gearnoise_model::excitation::MeshModel;
+use gearnoise_recording::{recover_with, BagMetadata, BagReader, ReadOptions, WriterOptions};
+use gearnoise_session::session::InputKind;
 
 /// A harness: what it parses, where its seeds come from, and the function that takes the
 /// bytes (any result is fine; a panic is a crash).
@@ -116,7 +117,7 @@ fn cdr_corpus() -> Vec<Vec<u8>> {
     };
     let names = types();
     let at = |short: &str| names.iter().position(|n| n == short).expect("known type");
-    let p = |r: gearnoise::ros::RosResult<Vec<u8>>| r.expect("payload");
+    let p = |r: gearnoise_messages::RosResult<Vec<u8>>| r.expect("payload");
     vec![
         with(
             at("gearnoise_msgs/ShaftState"),
@@ -221,7 +222,7 @@ fn schema_corpus() -> Vec<Vec<u8>> {
         .map(|t| {
             let mut v = format!("{t}\n").into_bytes();
             v.extend(
-                gearnoise::ros::ros2msg_schema(t)
+                gearnoise_messages::ros2msg_schema(t)
                     .expect("schema")
                     .into_bytes(),
             );
@@ -260,8 +261,8 @@ pub fn param_set(data: &[u8]) {
     }
 }
 
-fn pair() -> &'static gearnoise::gear::GearPair {
-    static PAIR: OnceLock<gearnoise::gear::GearPair> = OnceLock::new();
+fn pair() -> &'static gearnoise_model::gear::GearPair {
+    static PAIR: OnceLock<gearnoise_model::gear::GearPair> = OnceLock::new();
     PAIR.get_or_init(|| {
         MeshModel::from_params(&ParamSet::nasa_glenn().typed())
             .expect("reference model")
