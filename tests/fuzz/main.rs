@@ -10,8 +10,9 @@
 //!
 //! Each harness prints its cases, corpus size, slowest case and crashes; a crash fails
 //! the run with the minimised input (hex), to be kept as a regression test of the parser
-//! once fixed. (None so far: 10^6 mutants of every harness but `mcap_recover` with seed 7,
-//! and the smoke run, found no panic.)
+//! once fixed. Kept crashers (this driver's or libFuzzer's, `fuzz/`) are files
+//! `tests/fuzz/regressions/HARNESS/NAME`, each run through its harness by
+//! [`every_kept_crasher_is_handled`].
 
 mod driver;
 mod harnesses;
@@ -19,6 +20,7 @@ mod harnesses;
 /// The repository's root (where the harnesses' corpus files are).
 const REPO_ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
+use std::path::Path;
 use std::time::Duration;
 
 /// Smoke-run mutants per harness (recovering writes a bag per case: fewer).
@@ -77,4 +79,88 @@ fn every_harness_survives_its_mutants() {
     }
     let _ = std::panic::take_hook();
     assert!(failures.is_empty(), "crashes:\n{}", failures.join("\n"));
+}
+
+/// The kept crashers of harness `name`: `(file name, bytes)`, sorted by name.
+fn regressions(name: &str) -> Vec<(String, Vec<u8>)> {
+    let dir = Path::new(REPO_ROOT)
+        .join("tests/fuzz/regressions")
+        .join(name);
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return Vec::new();
+    };
+    let mut out: Vec<(String, Vec<u8>)> = entries
+        .map(|e| {
+            let path = e.expect("regression entry").path();
+            let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            (
+                path.file_name().unwrap().to_string_lossy().into_owned(),
+                bytes,
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn every_kept_crasher_is_handled() {
+    let harnesses = harnesses::all();
+    let dir = Path::new(REPO_ROOT).join("tests/fuzz/regressions");
+    // Every folder names a harness (a misspelt one would keep its inputs from running).
+    for e in std::fs::read_dir(&dir).expect("tests/fuzz/regressions") {
+        let name = e.expect("entry").file_name().to_string_lossy().into_owned();
+        assert!(
+            harnesses.iter().any(|h| h.name == name),
+            "no harness {name}"
+        );
+    }
+    std::panic::set_hook(Box::new(|_| {}));
+    let mut failures = Vec::new();
+    let mut kept = 0;
+    for h in &harnesses {
+        for (file, input) in regressions(h.name) {
+            kept += 1;
+            if let Some(msg) = driver::panics(h, &input) {
+                failures.push(format!("{}/{file}: {msg}", h.name));
+            }
+        }
+    }
+    let _ = std::panic::take_hook();
+    assert!(kept > 0);
+    assert!(failures.is_empty(), "crashes:\n{}", failures.join("\n"));
+}
+
+/// libFuzzer's `mcap_read` crasher (mcap 0.26 panicked slicing an attachment whose body ends
+/// less than 4 bytes after its data_len field): now an error naming the field, from the
+/// strict and the tolerant reader alike, and from `recover`.
+#[test]
+fn an_attachment_cut_before_its_crc_is_an_error() {
+    use gearnoise_recording::{recover_with, BagReader, ReadOptions, WriterOptions};
+    let (_, input) = regressions("mcap_read")
+        .into_iter()
+        .find(|(f, _)| f == "attachment_without_crc.mcap")
+        .expect("kept crasher");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("attachment_without_crc.mcap");
+    std::fs::write(&path, &input).expect("write");
+    for tolerant in [false, true] {
+        let err = BagReader::open_with(&path, ReadOptions { tolerant })
+            .err()
+            .unwrap_or_else(|| panic!("tolerant={tolerant}: opened"))
+            .to_string();
+        assert!(
+            err.contains(
+                "attachment record: 1 byte(s) after its data_len field, at least 4 needed"
+            ),
+            "{err}"
+        );
+    }
+    let err = recover_with(&path, dir.path().join("out"), WriterOptions::default())
+        .err()
+        .map(|e| e.to_string());
+    assert!(
+        err.as_deref().is_some_and(|e| e.contains("data_len")),
+        "{err:?}"
+    );
 }

@@ -70,9 +70,38 @@ pub(crate) fn record_at(buf: &[u8], offset: usize) -> Result<RawRecord<'_>, Prob
 
 /// Parses a framed record with the mcap crate.
 pub(crate) fn parse(rec: &RawRecord<'_>, offset: usize) -> Result<Record<'static>, Problem> {
-    mcap::parse_record(rec.op, rec.body)
+    parse_body(rec.op, rec.body)
         .map(|r| r.into_owned())
         .map_err(|e| (offset as u64, format!("record 0x{:02x}: {e}", rec.op)))
+}
+
+/// [`mcap::parse_record`], with the one check it lacks made first: mcap 0.26 slices an
+/// attachment's body up to its last 4 bytes (the crc) before checking that 4 bytes follow the
+/// `data_len` field, and panics on a body that ends sooner (a crasher found by libFuzzer,
+/// kept in tests/fuzz/regressions).
+fn parse_body(opcode: u8, body: &[u8]) -> Result<Record<'_>, String> {
+    if opcode == op::ATTACHMENT {
+        let u32_at = |at: usize| {
+            let bytes = body.get(at..at.checked_add(4)?)?;
+            Some(u32::from_le_bytes(bytes.try_into().ok()?) as usize)
+        };
+        // log_time, create_time (8 bytes each), then the name and media_type strings (a u32
+        // length and the bytes), then data_len (u64). A body too short for these is the mcap
+        // crate's own error.
+        let name_at = 16;
+        let media_type_at = u32_at(name_at).map(|n| name_at.saturating_add(4).saturating_add(n));
+        let data_len_at = media_type_at.and_then(|at| Some(at.saturating_add(4 + u32_at(at)?)));
+        if let Some(data_at) = data_len_at.map(|at| at.saturating_add(8)) {
+            if data_at <= body.len() && body.len() - data_at < 4 {
+                return Err(format!(
+                    "attachment record: {} byte(s) after its data_len field, at least 4 needed \
+                     (data_len bytes of data, then the 4-byte crc)",
+                    body.len() - data_at
+                ));
+            }
+        }
+    }
+    mcap::parse_record(opcode, body).map_err(|e| e.to_string())
 }
 
 /// A schema record.
@@ -232,7 +261,7 @@ pub(crate) fn decode_chunk(buf: &[u8], offset: u64) -> Result<DecodedChunk, Prob
     }
     // Parsed in place: the compressed data stays borrowed from the map.
     let parsed =
-        mcap::parse_record(rec.op, rec.body).map_err(|e| (offset, format!("chunk record: {e}")))?;
+        parse_body(rec.op, rec.body).map_err(|e| (offset, format!("chunk record: {e}")))?;
     let Record::Chunk { header, .. } = parsed else {
         return Err((offset, "chunk record did not parse as a chunk".into()));
     };
@@ -281,7 +310,7 @@ pub(crate) fn decode_chunk(buf: &[u8], offset: u64) -> Result<DecodedChunk, Prob
                 input = &input[k..];
             }
             mcap::sans_io::LinearReadEvent::Record { data, opcode } => {
-                match mcap::parse_record(opcode, data).map_err(fail)? {
+                match parse_body(opcode, data).map_err(|e| (offset, format!("chunk: {e}")))? {
                     Record::Message { header, data } => {
                         out.messages.push((header, data.into_owned()))
                     }
