@@ -194,7 +194,7 @@ fn ramps_step_past_events_far_into_a_run() {
 
 /// `advance_phased` hands each sample the mesh phase of the closed form
 /// Φ(t) = Φ0 + z_p/60 · (n0 t + ½ ṅ t²) (rpm, s) with exactly the outputs
-/// `advance` gives, on a ramp (RK4 path) and at held speed (propagator path).
+/// `advance` gives, on a ramp (speed-ramp path) and at held speed (propagator path).
 #[test]
 fn phased_advance_hands_each_sample_its_mesh_phase() {
     let p = ParamSet::nasa_glenn();

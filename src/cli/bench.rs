@@ -33,8 +33,10 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 512, allow_negative_numbers = true)]
     block: i64,
     /// Run the transient as a run-up: the speed ramps linearly block by block
-    /// from `operating.speed_rpm` to this value (rpm) over the run (the RK4
-    /// path; without it the speed is held and the propagator path runs).
+    /// from `operating.speed_rpm` to this value (rpm) over the run (the
+    /// speed-ramp path: RK4 in the mesh phase on the stage grid, or the
+    /// time-domain RK4 where that does not apply; without it the speed is
+    /// held and the propagator path runs).
     #[arg(long, allow_negative_numbers = true)]
     ramp_to_rpm: Option<f64>,
     /// Steady-state analyses to time, in [1, 1000000].
