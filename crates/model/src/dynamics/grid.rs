@@ -50,6 +50,22 @@ impl Step {
         let eps = 1e-9 * (self.seg_end - self.seg_start);
         phase.clamp(self.seg_start + eps, self.seg_end - eps)
     }
+
+    /// [`Self::inside`] for an absolute phase in cycle `cycle` (the segment
+    /// shifted by the whole cycles, then the nudge).
+    #[inline]
+    pub fn inside_cycle(&self, cycle: f64, phase: f64) -> f64 {
+        let (lo, hi) = (cycle + self.seg_start, cycle + self.seg_end);
+        let eps = 1e-9 * (hi - lo);
+        phase.clamp(lo + eps, hi - eps)
+    }
+
+    /// The fraction θ ∈ [0, 1] of this step at the absolute phase `phase` of
+    /// cycle `cycle`.
+    #[inline]
+    pub fn fraction(&self, cycle: f64, phase: f64) -> f64 {
+        ((phase - cycle - self.start) / (self.end - self.start)).clamp(0.0, 1.0)
+    }
 }
 
 /// Steps covering `cycles` mesh cycles from phase 0: each segment between

@@ -61,12 +61,8 @@ impl PhaseStepper<'_, '_, '_> {
             let (rows, phi) = self.grid.coefficients_at(s, theta, &self.weights, scale);
             Slope::Rows(rows, phi)
         } else {
-            let st = self.grid.steps[s];
-            let base = self.cycle as f64;
-            let (lo, hi) = (base + st.seg_start, base + st.seg_end);
-            let eps = 1e-9 * (hi - lo);
             Slope::Mesh {
-                inside: phase.clamp(lo + eps, hi - eps),
+                inside: self.grid.steps[s].inside_cycle(self.cycle as f64, phase),
                 omega,
             }
         };
@@ -210,10 +206,7 @@ impl Simulator<'_> {
             cycle: 0,
             weights: Vec::new(),
         };
-        let fraction = |phase: f64, k: f64, s: usize| {
-            let st = grid.steps[s];
-            ((phase - k - st.start) / (st.end - st.start)).clamp(0.0, 1.0)
-        };
+        let fraction = |phase: f64, k: f64, s: usize| grid.steps[s].fraction(k, phase);
         let end = law.phase(span);
         let mut phase = sim.phase;
         let mut x = sim.state.to_vec();

@@ -108,9 +108,7 @@ impl<'s, 'a> Walker<'s, 'a> {
     /// of cycle `base`.
     fn partial(&self, x: &State, from: f64, to: f64, base: f64, step: usize) -> State {
         let st = &self.table.steps[step];
-        let (lo, hi) = (base + st.seg_start, base + st.seg_end);
-        let eps = 1e-9 * (hi - lo);
-        let inside = |phase: f64| phase.clamp(lo + eps, hi - eps);
+        let inside = |phase: f64| st.inside_cycle(base, phase);
         let dyn_point = |phase: f64| StagePoint {
             coeffs: dynamic_coefficients(
                 self.sim.system,
@@ -159,7 +157,7 @@ impl<'s, 'a> Walker<'s, 'a> {
         // step's own start and end stage points).
         let t = self.table;
         let st = &t.steps[s];
-        let theta = ((phase - k - st.start) / (st.end - st.start)).clamp(0.0, 1.0);
+        let theta = st.fraction(k, phase);
         let h = (st.end - st.start) / t.mesh_frequency;
         let (x0, x1) = (t.state_at(s, &self.z), t.state_at(s + 1, &self.z));
         let weights = &self.z[N..];
@@ -183,7 +181,7 @@ impl<'s, 'a> Walker<'s, 'a> {
     fn outputs_at(&mut self, phase: f64, k: f64, s: usize) -> Outputs {
         let (sim, grid, rate_scale) = (self.sim, self.grid, self.rate_scale);
         let st = self.table.steps[s];
-        let theta = ((phase - k - st.start) / (st.end - st.start)).clamp(0.0, 1.0);
+        let theta = st.fraction(k, phase);
         let sample = GridSample {
             step: s,
             theta,
@@ -224,10 +222,7 @@ impl GridSample {
         weights: &[f64],
     ) -> Outputs {
         let (s, k, phase) = (self.step, self.cycle, self.phase);
-        let st = grid.steps[s];
-        let (lo, hi) = (k + st.seg_start, k + st.seg_end);
-        let eps = 1e-9 * (hi - lo);
-        let inside = phase.clamp(lo + eps, hi - eps);
+        let inside = grid.steps[s].inside_cycle(k, phase);
         let mut out = if grid.smooth[s] {
             let rows = grid.rows_at(s, self.theta, x, weights, self.rate_scale);
             outputs_from_rows(sim.system, &rows, x)
