@@ -57,7 +57,7 @@ run() {
     local live=()
     [ "$mode" = with ] && live=(--live 127.0.0.1:8765)
     # ip netns exec and env exec the node: $! is its pid.
-    ip netns exec "$NS" "${ENV[@]}" "$BIN" node "${live[@]}" --record "$OUT/bag-$mode" \
+    ip netns exec "$NS" "${ENV[@]}" "$BIN" node "${live[@]}" --record "$OUT/bag-$mode-$round" \
         2> "$OUT/node-$mode.err" &
     local node=$!
     sleep 2
