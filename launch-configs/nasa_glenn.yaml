@@ -91,6 +91,7 @@
       harmonics: 5
       steps_per_cycle: 256
       max_step_us: 5.0  # µs
+      integrator: taylor
     use_sim_time: false
     node:
       block_duration_ms: 10.0  # ms

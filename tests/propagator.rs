@@ -7,7 +7,7 @@ use std::sync::Arc;
 use gearnoise::config::ParamSet;
 use gearnoise::dynamics::periodic::periodic_steady_state_rk4;
 use gearnoise::dynamics::propagator::{CycleTable, ToothBasis};
-use gearnoise::dynamics::simulator::{DriveRamp, SimState, Simulator};
+use gearnoise::dynamics::simulator::{DriveRamp, Integrator, SimState, Simulator};
 use gearnoise::dynamics::stage_grid::StageGrid;
 use gearnoise::dynamics::{
     periodic_steady_state, GearSystem, Method, OperatingPoint, PeriodicSolution, SolverSettings,
@@ -140,7 +140,7 @@ fn transient_difference(
     steps_per_cycle: usize,
 ) -> f64 {
     let system = GearSystem::from_params(&p.typed()).unwrap();
-    let sim = Simulator::new(&system, steps_per_cycle);
+    let sim = Simulator::new(&system, steps_per_cycle).with_integrator(Integrator::Rk4);
     let dt = 1.0 / 51_200.0;
     let run = |reference: bool| {
         let mut s = SimState::default();
@@ -224,7 +224,7 @@ fn run_up_in_constant_blocks_and_in_ramps_matches_rk4() {
     // Ramps take RK4; it converges with the step.
     let system = GearSystem::from_params(&params(RANDOM).typed()).unwrap();
     let run = |steps: usize| {
-        let sim = Simulator::new(&system, steps);
+        let sim = Simulator::new(&system, steps).with_integrator(Integrator::Rk4);
         let mut s = SimState::default();
         let mut out = Vec::new();
         for b in &ramps {
@@ -258,7 +258,7 @@ fn transient_harmonics_change_less_than_a_millibel_when_the_step_is_halved() {
     let dt = 1.0 / (f_m * per_cycle as f64);
     let drive = DriveRamp::constant(4875.0, 22.6);
     let record = |steps: usize| {
-        let sim = Simulator::new(&system, steps);
+        let sim = Simulator::new(&system, steps).with_integrator(Integrator::Rk4);
         let mut s = SimState::default();
         sim.advance(&mut s, &drive, dt, 600 * per_cycle, |_| {});
         let mut out = Vec::new();
@@ -308,7 +308,7 @@ fn fast_static_te_has_the_bits_of_the_load_sharing_solve() {
 fn held_blocks_below_the_table_speed_take_rk4() {
     let p = params(RANDOM);
     let system = GearSystem::from_params(&p.typed()).unwrap();
-    let sim = Simulator::new(&system, 256);
+    let sim = Simulator::new(&system, 256).with_integrator(Integrator::Rk4);
     let drive = DriveRamp::constant(30.0, 22.6);
     let (mut a, mut b) = (SimState::default(), SimState::default());
     let (mut ya, mut yb) = (Vec::new(), Vec::new());
@@ -393,8 +393,10 @@ fn without_reports_only_eps_and_net_dh_are_left_out() {
             sim.advance(&mut state, &drive, dt, 512, |y| out.push(*y));
             (state, out)
         };
-        let (a, full) = run(Simulator::new(&system, 256));
-        let (b, lean) = run(Simulator::new(&system, 256).without_reports());
+        let (a, full) = run(Simulator::new(&system, 256).with_integrator(Integrator::Rk4));
+        let (b, lean) = run(Simulator::new(&system, 256)
+            .with_integrator(Integrator::Rk4)
+            .without_reports());
         assert_eq!(a, b);
         for (y, z) in full.iter().zip(&lean) {
             for ch in ALL_CHANNELS {
@@ -444,7 +446,9 @@ fn speed_ramps_in_the_mesh_phase_match_rk4_in_time() {
 fn the_phase_stepper_error_falls_with_the_fourth_power_of_the_step() {
     let system = GearSystem::from_params(&params(RANDOM).typed()).unwrap();
     let run = |steps: usize, max_step_us: f64, rk4: bool| {
-        let sim = Simulator::new(&system, steps).with_max_step(max_step_us * 1e-6);
+        let sim = Simulator::new(&system, steps)
+            .with_integrator(Integrator::Rk4)
+            .with_max_step(max_step_us * 1e-6);
         let mut s = SimState::default();
         let mut out = Vec::new();
         for b in &speed_ramps() {

@@ -1,10 +1,12 @@
-//! Accuracy of the varying-speed path on the run-up fixture (issue 16 item 3):
-//! a replay of `bags/runup` at the default grid against a converged reference
-//! run (`analysis.steps_per_cycle = 1024`, `analysis.max_step_us = 1`) of the
-//! same bag. Every VibrationBlock sample must lie within 1e-4 of its channel's
-//! rms of the reference, and every harmonic level of every HarmonicSpl report
-//! within 0.01 dB; and the error must fall as RK4's order predicts when the
-//! grid is refined.
+//! Accuracy of the varying-speed paths on the run-up fixture (issue 16 item 3):
+//! replays of `bags/runup` at the defaults, with the Taylor-series integrator
+//! (`analysis.integrator = taylor`, the default) and with the RK4 paths
+//! (`rk4`), against a converged RK4 reference run (`analysis.steps_per_cycle =
+//! 1024`, `analysis.max_step_us = 1`) of the same bag. Every VibrationBlock
+//! sample must lie within 1e-4 of its channel's rms of the reference, and
+//! every harmonic level of every HarmonicSpl report within 0.01 dB; the RK4
+//! error must fall as RK4's order predicts when the grid is refined, and the
+//! two independent methods must agree to far better than the promise.
 
 use std::path::Path;
 
@@ -96,21 +98,56 @@ fn errors(run: &Run, reference: &Run) -> (f64, f64) {
     (worst, db)
 }
 
+const RK4: &str = "analysis.integrator=rk4";
+
 #[test]
-fn the_default_grid_is_within_the_stated_accuracy_of_a_converged_run() {
-    let reference = replay(&["analysis.steps_per_cycle=1024", "analysis.max_step_us=1"]);
-    let default = replay(&[]);
-    let (samples, levels) = errors(&default, &reference);
-    println!("default grid vs converged: samples {samples:.3e} of rms, levels {levels:.3e} dB");
-    assert!(samples < 1e-4, "samples off by {samples:e} of rms");
-    assert!(levels < 0.01, "levels off by {levels} dB");
+fn both_integrators_are_within_the_stated_accuracy_of_a_converged_run() {
+    let reference = replay(&[
+        RK4,
+        "analysis.steps_per_cycle=1024",
+        "analysis.max_step_us=1",
+    ]);
+    for (name, sets) in [("taylor (default)", &[][..]), ("rk4", &[RK4][..])] {
+        let run = replay(sets);
+        let (samples, levels) = errors(&run, &reference);
+        println!("{name} vs converged rk4: samples {samples:.3e} of rms, levels {levels:.3e} dB");
+        assert!(samples < 1e-4, "{name}: samples off by {samples:e} of rms");
+        assert!(levels < 0.01, "{name}: levels off by {levels} dB");
+    }
 }
 
 #[test]
-fn the_error_falls_with_the_fourth_power_of_the_step() {
-    let reference = replay(&["analysis.steps_per_cycle=2048", "analysis.max_step_us=0.5"]);
-    let coarse = replay(&["analysis.steps_per_cycle=128", "analysis.max_step_us=8"]);
-    let fine = replay(&["analysis.steps_per_cycle=256", "analysis.max_step_us=4"]);
+fn the_taylor_series_and_a_fine_rk4_agree_to_far_better_than_the_promise() {
+    // RK4 at 0.5 µs is within ~5e-9 of rms of the exact solution (h⁴ from
+    // 4.5e-5 at 5 µs); the Taylor steps' local error is ~1e-10.
+    let reference = replay(&[
+        RK4,
+        "analysis.steps_per_cycle=2048",
+        "analysis.max_step_us=0.5",
+    ]);
+    let (samples, levels) = errors(&replay(&[]), &reference);
+    println!("taylor vs rk4 at 0.5 µs: samples {samples:.3e} of rms, levels {levels:.3e} dB");
+    assert!(samples < 1e-6, "samples off by {samples:e} of rms");
+    assert!(levels < 1e-4, "levels off by {levels} dB");
+}
+
+#[test]
+fn the_rk4_error_falls_with_the_fourth_power_of_the_step() {
+    let reference = replay(&[
+        RK4,
+        "analysis.steps_per_cycle=2048",
+        "analysis.max_step_us=0.5",
+    ]);
+    let coarse = replay(&[
+        RK4,
+        "analysis.steps_per_cycle=128",
+        "analysis.max_step_us=8",
+    ]);
+    let fine = replay(&[
+        RK4,
+        "analysis.steps_per_cycle=256",
+        "analysis.max_step_us=4",
+    ]);
     let (e_coarse, _) = errors(&coarse, &reference);
     let (e_fine, _) = errors(&fine, &reference);
     let order = (e_coarse / e_fine).log2();

@@ -168,7 +168,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let system = GearSystem::from_params(&typed)?;
     let (rpm, torque) = (typed.operating.speed_rpm, typed.operating.torque_nm);
     let steps = typed.analysis.steps_per_cycle as usize;
-    let sim = Simulator::new(&system, steps).with_max_step(typed.analysis.max_step_us * 1e-6);
+    let sim = Simulator::new(&system, steps)
+        .with_max_step(typed.analysis.max_step_us * 1e-6)
+        .with_integrator(typed.analysis.integrator);
     let dt = 1.0 / args.sample_rate_hz;
     let samples = (args.seconds * args.sample_rate_hz).round() as usize;
     let total = samples.max(1) as f64;

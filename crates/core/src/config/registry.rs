@@ -82,8 +82,8 @@ const fn p(
 
 use super::typed::choice::{
     AccelUnit, Compression, Coordinate, Damping, Excitation, FreezeTarget, FrictionModel,
-    Interpolation, MeasuredType, ModelKind, PhaseDistribution, PredictedField, StiffnessModel,
-    UndulationKind,
+    Integrator, Interpolation, MeasuredType, ModelKind, PhaseDistribution, PredictedField,
+    StiffnessModel, UndulationKind,
 };
 use DefaultValue::{EmptyList, Float as F, Int as I, Word as W};
 
@@ -232,6 +232,13 @@ const ANALYSIS: &[ParamSpec] = &[
         },
         I(256),
         "integration steps per mesh cycle (besides the event times the integrator steps onto)",
+    ),
+    p(
+        "analysis.integrator",
+        "-",
+        Kind::Choice(Integrator::WORDS),
+        W("taylor"),
+        "transient integrator: taylor (Taylor-series steps of order 20 on the event segments where the model's coefficients are linear between events: simplified stiffness, coulomb or no friction, smooth or sinusoidal roll-coordinate flanks, physical damping, no contact loss, no freeze; rk4 elsewhere) or rk4 (the RK4 paths only, steps set by analysis.steps_per_cycle and analysis.max_step_us)",
     ),
     p(
         "analysis.max_step_us",

@@ -42,15 +42,15 @@ pub struct PeerPiece {
 }
 
 /// The linear pieces of one event segment of the cycle, per pair slot.
-#[derive(Debug, Clone, Copy, Default)]
-struct Segment {
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct Segment {
     /// k_i(τ̄) = k0 + k1 τ̄ (0 out of contact), N/m.
-    k0: [f64; MAX_PAIRS],
-    k1: [f64; MAX_PAIRS],
+    pub(super) k0: [f64; MAX_PAIRS],
+    pub(super) k1: [f64; MAX_PAIRS],
     /// μ_i (signed).
-    mu: [f64; MAX_PAIRS],
+    pub(super) mu: [f64; MAX_PAIRS],
     /// X_pi(τ̄) = x0 + p_b τ̄, m.
-    x0: [f64; MAX_PAIRS],
+    pub(super) x0: [f64; MAX_PAIRS],
 }
 
 /// One step of the cycle grid: phases τ̄ and its segment.
@@ -62,22 +62,22 @@ struct PeerStep {
 }
 
 /// Constant terms of the equations of motion.
-#[derive(Debug, Clone, Copy)]
-struct Constants {
-    rbp: f64,
-    rbg: f64,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Constants {
+    pub(super) rbp: f64,
+    pub(super) rbg: f64,
     /// 1/m_p, 1/m_g, 1/J_p, 1/J_g.
-    inv: [f64; 4],
+    pub(super) inv: [f64; 4],
     /// Bearing k and c for y_p, x_p, x_g, y_g.
-    k: [f64; 4],
-    c: [f64; 4],
+    pub(super) k: [f64; 4],
+    pub(super) c: [f64; 4],
     /// c_i / k_i, s.
-    damping_per_k: f64,
+    pub(super) damping_per_k: f64,
     /// X_pi + X_gi = T1T2, m.
-    line: f64,
-    base_pitch: f64,
-    slots: usize,
-    z_p: f64,
+    pub(super) line: f64,
+    pub(super) base_pitch: f64,
+    pub(super) slots: usize,
+    pub(super) z_p: f64,
 }
 
 /// The peer for one gear system.
@@ -86,6 +86,16 @@ pub struct Rk4Peer {
     c: Constants,
     segments: Vec<Segment>,
     steps: Vec<PeerStep>,
+}
+
+/// The model's coefficients as linear pieces between the cycle's events: what
+/// the peer and the simulator's Taylor-series path ([`super::series`]) integrate.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct LinearSegments {
+    pub(super) c: Constants,
+    pub(super) segments: Vec<Segment>,
+    /// The segments' bounds τ̄ in the cycle: segment j is [bounds[j], bounds[j + 1]].
+    pub(super) bounds: Vec<f64>,
 }
 
 /// Stage coefficients: the summed mesh terms at one instant.
@@ -100,6 +110,37 @@ struct Stage {
 impl Rk4Peer {
     /// The peer of `system` with `steps_per_cycle` steps per mesh cycle besides events.
     pub fn new(system: &GearSystem, steps_per_cycle: usize) -> Result<Self, PeerUnsupported> {
+        if !system.mesh.pinion_surface.is_smooth() {
+            return Err(PeerUnsupported("undulation.pinion.kind"));
+        }
+        if !system.mesh.gear_surface.is_smooth() {
+            return Err(PeerUnsupported("undulation.gear.kind"));
+        }
+        let LinearSegments {
+            c,
+            segments,
+            bounds,
+        } = LinearSegments::new(system)?;
+        let events = &bounds[..bounds.len() - 1];
+        let steps = period_steps(events, 1, steps_per_cycle)
+            .iter()
+            .map(|st| PeerStep {
+                start: st.start,
+                end: st.end,
+                segment: bounds
+                    .windows(2)
+                    .position(|w| w[0] == st.seg_start)
+                    .unwrap_or(0),
+            })
+            .collect();
+        Ok(Rk4Peer { c, segments, steps })
+    }
+}
+
+impl LinearSegments {
+    /// The pieces of `system` (its stiffness, friction and damping; the
+    /// excitation is not looked at), or why its model is not of this kind.
+    pub(super) fn new(system: &GearSystem) -> Result<Self, PeerUnsupported> {
         use super::system::{LtiDamping, ModelKind};
         if system.model != ModelKind::SixDofLtv {
             return Err(PeerUnsupported("analysis.model"));
@@ -181,20 +222,15 @@ impl Rk4Peer {
             }
             segments.push(s);
         }
-        let steps = period_steps(&events, 1, steps_per_cycle)
-            .iter()
-            .map(|st| PeerStep {
-                start: st.start,
-                end: st.end,
-                segment: bounds
-                    .windows(2)
-                    .position(|w| w[0] == st.seg_start)
-                    .unwrap_or(0),
-            })
-            .collect();
-        Ok(Rk4Peer { c, segments, steps })
+        Ok(LinearSegments {
+            c,
+            segments,
+            bounds,
+        })
     }
+}
 
+impl Rk4Peer {
     /// The mesh terms at cycle phase τ̄ of `segment`, torque T_p.
     #[inline(always)]
     fn stage(&self, segment: usize, tau: f64, torque: f64) -> Stage {

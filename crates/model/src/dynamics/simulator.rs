@@ -13,13 +13,14 @@
 //!   RK4 whose steps land on every event phase, on a uniform phase grid of
 //!   `steps_per_cycle` and on every output sample time ([`Simulator::advance_rk4`]).
 
-use std::cell::{Cell, RefCell};
+use std::cell::{Cell, OnceCell, RefCell};
 
 use super::coefficients::{dynamic_coefficients, mesh_coefficients};
 use super::equations::{motion, outputs, Outputs, State};
 use super::grid::cycle_events;
 use super::propagator::CycleTable;
 use super::rk4::{rk4_step, StagePoint};
+use super::series::SeriesModel;
 use super::stage_grid::StageGrid;
 use super::system::GearSystem;
 use crate::gear::rpm_to_rad_per_s;
@@ -107,6 +108,16 @@ impl PhaseLaw {
         self.omega0 + self.alpha * s
     }
 
+    /// dΩ_p/dt over the block, rad/s².
+    pub(super) fn alpha(&self) -> f64 {
+        self.alpha
+    }
+
+    /// dT_p/dt over the block, N·m/s.
+    pub(super) fn torque_rate(&self) -> f64 {
+        self.torque_rate
+    }
+
     /// dΦ/dt per rad/s of pinion speed: z_p / 2π.
     pub(super) fn per_omega(&self) -> f64 {
         self.per_omega
@@ -121,12 +132,13 @@ impl PhaseLaw {
             .sqrt()
     }
 
-    fn torque(&self, s: f64) -> f64 {
+    /// Pinion torque T_p (N·m) at `s` seconds into the block.
+    pub(super) fn torque(&self, s: f64) -> f64 {
         self.torque0 + self.torque_rate * s
     }
 
     /// Time s ≥ 0 at which the phase reaches `target` (≥ phase(0)).
-    fn time_of(&self, target: f64) -> f64 {
+    pub(super) fn time_of(&self, target: f64) -> f64 {
         let d = (target - self.phase0) / self.per_omega;
         let disc = (self.omega0 * self.omega0 + 2.0 * self.alpha * d).max(0.0);
         2.0 * d / (self.omega0 + disc.sqrt())
@@ -152,9 +164,15 @@ pub const MAX_STEP_SECONDS: f64 = 5e-6;
 pub struct PropagatorCache {
     table: Option<CycleTable>,
     stages: Option<StageGrid>,
+    series: OnceCell<Option<SeriesModel>>,
     built: BuildCounts,
     clock: Option<BuildClock>,
 }
+
+/// How blocks are integrated (`analysis.integrator`): `Taylor`, Taylor-series
+/// steps (`simulator_taylor.rs`) for every block of a model with linear
+/// coefficient pieces and the RK4 paths for the rest; `Rk4`, the RK4 paths only.
+pub use crate::config::choice::Integrator;
 
 /// A clock the caller lends to time the builds with, s (any origin). The
 /// model reads no clock of its own, and timing never changes results.
@@ -178,6 +196,7 @@ impl PropagatorCache {
     pub fn forget(&mut self) {
         self.table = None;
         self.stages = None;
+        self.series = OnceCell::new();
     }
 
     /// The builds so far.
@@ -210,6 +229,10 @@ pub struct Simulator<'a> {
     pub(super) clock: Option<BuildClock>,
     /// Whether the outputs carry ε and net Δh (channels Ste, Dh).
     pub(super) reports: bool,
+    /// The system's Taylor-series model, made on first use (None inside:
+    /// the system is not of its class).
+    pub(super) series: OnceCell<Option<SeriesModel>>,
+    pub(super) integrator: Integrator,
 }
 
 impl<'a> Simulator<'a> {
@@ -225,6 +248,8 @@ impl<'a> Simulator<'a> {
             built: Cell::new(BuildCounts::default()),
             clock: None,
             reports: true,
+            series: OnceCell::new(),
+            integrator: Integrator::Taylor,
         }
     }
 
@@ -239,6 +264,7 @@ impl<'a> Simulator<'a> {
         let mut sim = Self::new(system, steps_per_cycle);
         sim.table.replace(cache.table);
         sim.stages.replace(cache.stages);
+        sim.series = cache.series;
         sim.built.set(cache.built);
         sim.clock = cache.clock;
         sim
@@ -248,6 +274,12 @@ impl<'a> Simulator<'a> {
     /// accuracy a long replay may trade for speed (RK4 errors scale as h⁴).
     pub fn with_max_step(mut self, seconds: f64) -> Self {
         self.max_step_seconds = seconds;
+        self
+    }
+
+    /// Integrate with `integrator` (default [`Integrator::Taylor`]).
+    pub fn with_integrator(mut self, integrator: Integrator) -> Self {
+        self.integrator = integrator;
         self
     }
 
@@ -264,6 +296,7 @@ impl<'a> Simulator<'a> {
         PropagatorCache {
             table: self.table.into_inner(),
             stages: self.stages.into_inner(),
+            series: self.series,
             built: self.built.get(),
             clock: self.clock,
         }
@@ -372,7 +405,13 @@ impl<'a> Simulator<'a> {
             .borrow()
             .as_ref()
             .is_some_and(|t| t.omega_p == omega && t.torque_nm == drive.torque_start_nm);
-        if constant
+        if samples > 0
+            && dt > 0.0
+            && self.integrator == Integrator::Taylor
+            && self.series_applies(drive)
+        {
+            self.advance_series(sim, drive, dt, samples, sink);
+        } else if constant
             && samples > 0
             && dt > 0.0
             && (cached || samples as f64 * dt >= MIN_TABLE_SECONDS)

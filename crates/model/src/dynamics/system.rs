@@ -158,6 +158,21 @@ impl GearSystem {
     }
 }
 
+impl GearSystem {
+    /// The diagonal of the mass matrix M for q = [y_p, x_p, θ_p, θ_g, x_g, y_g]
+    /// (docs/model.md §6): m_p, m_p, J_p, J_g, m_g, m_g in kg and kg·m².
+    pub fn mass_diagonal(&self) -> [f64; 6] {
+        [
+            self.mass_p,
+            self.mass_p,
+            self.inertia_p,
+            self.inertia_g,
+            self.mass_g,
+            self.mass_g,
+        ]
+    }
+}
+
 /// Load-weighted mean |μ| over one mesh cycle: Σ_i ∮|μ_i| k_i / ∮Σk_i.
 /// For Coulomb friction it is exactly μ0 (away from a measure-zero pitch instant).
 pub fn mean_abs_friction(mesh: &MeshModel, omega_p: f64, torque_nm: f64) -> f64 {

@@ -10,7 +10,7 @@ use crate::acoustics::{spl_at, SplLevels, TransferFunction};
 use crate::config::Params;
 use crate::dynamics::equations::{Channel, ALL_CHANNELS};
 use crate::dynamics::simulator::{
-    BuildClock, BuildCounts, DriveRamp, PhaseLaw, PropagatorCache, SimState, Simulator,
+    BuildClock, BuildCounts, DriveRamp, Integrator, PhaseLaw, PropagatorCache, SimState, Simulator,
     MAX_STEP_SECONDS,
 };
 use crate::dynamics::GearSystem;
@@ -26,8 +26,10 @@ pub struct PipelineSettings {
     pub sample_rate_hz: f64,
     /// Integration steps per mesh cycle.
     pub steps_per_cycle: usize,
-    /// Longest integration step, s.
+    /// Longest integration step of the RK4 paths, s.
     pub max_step_seconds: f64,
+    /// How the model advances (`analysis.integrator`).
+    pub integrator: Integrator,
     /// Pinion revolutions of the order-tracking window.
     pub revolutions: usize,
     /// Mesh harmonics reported.
@@ -46,6 +48,7 @@ impl Default for PipelineSettings {
             sample_rate_hz: 51_200.0,
             steps_per_cycle: 256,
             max_step_seconds: MAX_STEP_SECONDS,
+            integrator: Integrator::Taylor,
             revolutions: 10,
             harmonics: 5,
             input_timeout_s: 0.5,
@@ -361,6 +364,7 @@ impl Pipeline {
                 std::mem::take(&mut self.cache),
             )
             .with_max_step(self.settings.max_step_seconds)
+            .with_integrator(self.settings.integrator)
             .without_reports();
             // Each sample with the mesh phase the simulator computed it at.
             let (tracker, mut k) = (&mut self.tracker, a);

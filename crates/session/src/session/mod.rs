@@ -88,6 +88,7 @@ impl SessionSettings {
                 sample_rate_hz: rate,
                 steps_per_cycle: p.analysis.steps_per_cycle as usize,
                 max_step_seconds: p.analysis.max_step_us * 1e-6,
+                integrator: p.analysis.integrator,
                 revolutions: node.order_revolutions as usize,
                 harmonics: p.analysis.harmonics as usize,
                 input_timeout_s: node.input_timeout_s,

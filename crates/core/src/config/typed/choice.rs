@@ -134,6 +134,18 @@ choice!(
 );
 
 choice!(
+    /// `analysis.integrator`: how the transient model advances.
+    Integrator {
+        /// Taylor-series steps where the coefficients are linear between
+        /// events (simplified stiffness, Coulomb or no friction, smooth or
+        /// mesh-harmonic sinusoidal flanks, physical damping); RK4 elsewhere.
+        Taylor = "taylor",
+        /// The RK4 paths only (exact one-cycle propagator at held speed).
+        Rk4 = "rk4",
+    }
+);
+
+choice!(
     /// `node.interpolation`: speed/torque between stamped input samples.
     Interpolation {
         Hold = "hold",

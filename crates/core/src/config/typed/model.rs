@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use serde::Deserialize;
 
 use super::choice::{
-    Coordinate, Damping, FreezeTarget, FrictionModel, ModelKind, PhaseDistribution, StiffnessModel,
-    UndulationKind,
+    Coordinate, Damping, FreezeTarget, FrictionModel, Integrator, ModelKind, PhaseDistribution,
+    StiffnessModel, UndulationKind,
 };
 use super::optional_path;
 
@@ -206,6 +206,8 @@ pub struct AnalysisParams {
     pub harmonics: u32,
     /// Integration steps per mesh cycle.
     pub steps_per_cycle: u32,
-    /// Longest integration step of the transient model, µs.
+    /// Longest integration step of the transient model's RK4 paths, µs.
     pub max_step_us: f64,
+    /// How the transient model advances.
+    pub integrator: Integrator,
 }

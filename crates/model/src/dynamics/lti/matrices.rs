@@ -70,14 +70,7 @@ impl LtiMatrices {
         let (rp, rg) = (pair.base_radius_p, pair.base_radius_g);
         let (arm_p, arm_g) = (pair.u_pitch, pair.line_of_action - pair.u_pitch);
         let b = &system.bearings;
-        let mass = Matrix6::from_diagonal(&Vector6::new(
-            system.mass_p,
-            system.mass_p,
-            system.inertia_p,
-            system.inertia_g,
-            system.mass_g,
-            system.mass_g,
-        ));
+        let mass = Matrix6::from_diagonal(&Vector6::from(system.mass_diagonal()));
         let bearing_stiffness =
             Matrix6::from_diagonal(&Vector6::new(b.ky_p, b.kx_p, 0.0, 0.0, b.kx_g, b.ky_g));
         let bearing_damping =

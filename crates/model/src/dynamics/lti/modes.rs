@@ -161,14 +161,7 @@ impl Modes {
 /// models of `system` (docs/model.md §7: undamped, symmetric, no friction).
 pub fn natural_frequencies(system: &GearSystem) -> Modes {
     let modes = SixDofModes::of(system);
-    let mass = [
-        system.mass_p,
-        system.mass_p,
-        system.inertia_p,
-        system.inertia_g,
-        system.mass_g,
-        system.mass_g,
-    ];
+    let mass = system.mass_diagonal();
     let mut mode_shapes = [[0.0; 6]; 6];
     for (r, row) in mode_shapes.iter_mut().enumerate() {
         for (j, x) in row.iter_mut().enumerate() {

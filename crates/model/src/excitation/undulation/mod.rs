@@ -167,6 +167,11 @@ impl ToothSurface {
         }
     }
 
+    /// Whether the surface is smooth (H = 0: no excitation Δh).
+    pub fn is_smooth(&self) -> bool {
+        matches!(self.shape, Shape::Smooth)
+    }
+
     /// Which gear this surface belongs to.
     pub fn side(&self) -> GearSide {
         self.side
