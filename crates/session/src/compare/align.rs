@@ -6,8 +6,11 @@
 //! among the refined peaks within 1 % of the highest the smallest delay is
 //! taken.
 
+use std::cell::RefCell;
+use std::sync::Arc;
+
 use rustfft::num_complex::Complex;
-use rustfft::FftPlanner;
+use rustfft::{Fft, FftPlanner};
 
 use super::order::Interpolator;
 use super::signal::Signal;
@@ -80,60 +83,40 @@ pub fn estimate_delay(
     // Predicted excerpt p[i] at t_i = mid − m/2 + i/fs; measured excerpt
     // q[j] at t_i − lag_max/fs + j/fs, on the predicted rate.
     let first = ((0.5 * (start + end) - predicted.t0) * fs - 0.5 * m as f64).round() as usize;
-    let p: Vec<f64> = predicted.samples[first..first + m].to_vec();
+    let p = &predicted.samples[first..first + m];
     let t_first = predicted.t0 + first as f64 / fs;
-    let interp = Interpolator::default();
     let same_grid = measured.fs == fs && {
         let x = (t_first - measured.t0) * fs;
         (x - x.round()).abs() < 1e-6
     };
     let q_len = m + 2 * lag_max;
-    let q: Vec<f64> = if same_grid {
-        let j0 = ((t_first - measured.t0) * fs).round() as i64 - lag_max as i64;
-        (0..q_len as i64)
-            .map(|j| {
-                let k = j0 + j;
-                if k >= 0 && (k as usize) < measured.samples.len() {
-                    measured.samples[k as usize]
-                } else {
-                    0.0
-                }
-            })
-            .collect()
-    } else {
-        (0..q_len)
-            .map(|j| {
-                let t = t_first + (j as f64 - lag_max as f64) / fs;
-                interp.at(measured, t)
-            })
-            .collect()
-    };
-    let clean = |v: f64| if v.is_finite() { v } else { 0.0 };
     let n = (q_len + m).next_power_of_two();
-    let mut planner = FftPlanner::<f64>::new();
-    let fwd = planner.plan_fft_forward(n);
-    let inv = planner.plan_fft_inverse(n);
-    let mut a: Vec<Complex<f64>> = (0..n)
-        .map(|i| Complex::new(q.get(i).copied().map_or(0.0, clean), 0.0))
-        .collect();
-    let mut b: Vec<Complex<f64>> = (0..n)
-        .map(|i| Complex::new(p.get(i).copied().map_or(0.0, clean), 0.0))
-        .collect();
-    fwd.process(&mut a);
-    fwd.process(&mut b);
-    for (x, y) in a.iter_mut().zip(&b) {
-        *x *= y.conj();
+    let mut ws = Workspace::take(n);
+    ws.q.clear();
+    if same_grid {
+        let j0 = ((t_first - measured.t0) * fs).round() as i64 - lag_max as i64;
+        ws.q.extend((0..q_len as i64).map(|j| {
+            let k = j0 + j;
+            if k >= 0 && (k as usize) < measured.samples.len() {
+                measured.samples[k as usize]
+            } else {
+                0.0
+            }
+        }));
+    } else {
+        let interp = Interpolator::default();
+        ws.q.extend((0..q_len).map(|j| {
+            let t = t_first + (j as f64 - lag_max as f64) / fs;
+            interp.at(measured, t)
+        }));
     }
-    let spectrum = a.clone();
-    inv.process(&mut a);
-    // r[k] = Σ_i q[i + k] p[i], k = 0..=2·lag_max ↔ lag k − lag_max.
-    let r: Vec<f64> = a[..=2 * lag_max].iter().map(|c| c.re / n as f64).collect();
-    let (k, peak) = pick_peak(&r, &spectrum, lag_max);
+    let (r, k, peak) = ws.correlate(p, lag_max);
     let energy = |v: &[f64]| v.iter().map(|x| clean(*x).powi(2)).sum::<f64>();
-    let ep = energy(&p);
-    let eq = energy(&q[k..k + m]);
+    let ep = energy(p);
+    let eq = energy(&ws.q[k..k + m]);
+    ws.put_back();
     let correlation = if ep > 0.0 && eq > 0.0 {
-        r[k] / (ep * eq).sqrt()
+        r / (ep * eq).sqrt()
     } else {
         0.0
     };
@@ -143,6 +126,105 @@ pub fn estimate_delay(
         delay_samples,
         correlation,
     })
+}
+
+/// A gap (or any non-finite sample) counts as 0 in the correlation.
+fn clean(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        0.0
+    }
+}
+
+/// The FFTs of one length n (points) and the buffers of a correlation,
+/// kept by each thread from one comparison to the next: a process comparing
+/// bag after bag (a fleet run's Dask worker) plans the FFTs and faults their
+/// pages in once, not per bag. At 51.2 kHz and the default `--max-delay`, n
+/// is 2²⁰ for a 10 s bag (2²¹ from about 10.4 s of overlap on): the
+/// twiddles of each plan are 14.7 MB, each transform buffer and the scratch
+/// 16.8 MB, so a thread keeps about 85 MB after its first comparison (twice
+/// that at 2²¹). Dask's workers set `MALLOC_TRIM_THRESHOLD_`, which makes
+/// glibc map every allocation above 128 kB afresh, so without the workspace
+/// each bag faulted these in again (48,800 minor faults per task, 14,200
+/// with it). The same plans and the same arithmetic as fresh ones: the
+/// results do not depend on what ran before.
+struct Workspace {
+    fwd: Arc<dyn Fft<f64>>,
+    inv: Arc<dyn Fft<f64>>,
+    /// The measured excerpt's transform, then the inverse: the correlation.
+    a: Vec<Complex<f64>>,
+    /// The predicted excerpt's transform, then the cross-spectrum.
+    b: Vec<Complex<f64>>,
+    /// Scratch of the in-place transforms.
+    scratch: Vec<Complex<f64>>,
+    /// The measured excerpt, m/s² (its samples on the predicted grid).
+    q: Vec<f64>,
+}
+
+thread_local! {
+    /// This thread's workspace of its last correlation (None while one runs).
+    static WORKSPACE: RefCell<Option<Workspace>> = const { RefCell::new(None) };
+}
+
+impl Workspace {
+    /// This thread's workspace for `n` points: the kept one when it has that
+    /// length, else new plans and buffers (the old ones dropped first).
+    fn take(n: usize) -> Workspace {
+        let kept = WORKSPACE.with(|w| w.borrow_mut().take());
+        if let Some(ws) = kept.filter(|ws| ws.fwd.len() == n) {
+            return ws;
+        }
+        let mut planner = FftPlanner::<f64>::new();
+        let (fwd, inv) = (planner.plan_fft_forward(n), planner.plan_fft_inverse(n));
+        let zero = Complex::new(0.0, 0.0);
+        let scratch_len = fwd
+            .get_inplace_scratch_len()
+            .max(inv.get_inplace_scratch_len());
+        Workspace {
+            a: vec![zero; n],
+            b: vec![zero; n],
+            scratch: vec![zero; scratch_len],
+            q: Vec::new(),
+            fwd,
+            inv,
+        }
+    }
+
+    /// Keeps the workspace for this thread's next correlation.
+    fn put_back(self) {
+        WORKSPACE.with(|w| *w.borrow_mut() = Some(self));
+    }
+
+    /// The cross-correlation r[k] = Σ_i q[i + k] p[i] of `self.q` and `p`
+    /// for k = 0..=2·`lag_max` (lag k − `lag_max`, samples), and the peak
+    /// taken ([`pick_peak`]): (r at its index, the index, the refined lag).
+    fn correlate(&mut self, p: &[f64], lag_max: usize) -> (f64, usize, f64) {
+        let n = self.a.len();
+        let padded = |v: &[f64], i: usize| Complex::new(v.get(i).copied().map_or(0.0, clean), 0.0);
+        for (i, c) in self.a.iter_mut().enumerate() {
+            *c = padded(&self.q, i);
+        }
+        for (i, c) in self.b.iter_mut().enumerate() {
+            *c = padded(p, i);
+        }
+        self.fwd
+            .process_with_scratch(&mut self.a, &mut self.scratch);
+        self.fwd
+            .process_with_scratch(&mut self.b, &mut self.scratch);
+        for (x, y) in self.a.iter_mut().zip(&self.b) {
+            *x *= y.conj();
+        }
+        self.b.copy_from_slice(&self.a);
+        self.inv
+            .process_with_scratch(&mut self.a, &mut self.scratch);
+        let r: Vec<f64> = self.a[..=2 * lag_max]
+            .iter()
+            .map(|c| c.re / n as f64)
+            .collect();
+        let (k, peak) = pick_peak(&r, &self.b, lag_max);
+        (r[k], k, peak)
+    }
 }
 
 /// The correlation r(τ) at a fractional lag τ (samples) and its first two
