@@ -114,6 +114,7 @@ rosbag2_bagfile_information:
     gearnoise/parameters/analysis.damping: physical
     gearnoise/parameters/analysis.freeze: '[]'
     gearnoise/parameters/analysis.harmonics: '5'
+    gearnoise/parameters/analysis.integrator: taylor
     gearnoise/parameters/analysis.max_step_us: '5.0'
     gearnoise/parameters/analysis.modal_damping_ratio: '0.05'
     gearnoise/parameters/analysis.model: 6dof-ltv
