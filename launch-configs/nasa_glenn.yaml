@@ -90,8 +90,8 @@
       modal_damping_ratio: 0.05
       harmonics: 5
       steps_per_cycle: 256
+      integrator: taylor  # taylor | rk4
       max_step_us: 5.0  # µs
-      integrator: taylor
     use_sim_time: false
     node:
       block_duration_ms: 10.0  # ms

@@ -100,6 +100,8 @@ const ANALYSIS_NAMES: &[&str] = &[
     "analysis.steps_per_cycle",
     // Added with the replay benchmark work (issue 5): the transient model's step cap.
     "analysis.max_step_us",
+    // Added with the Taylor-series integrator (issue 16): taylor or rk4.
+    "analysis.integrator",
 ];
 
 /// The node's block loop and recording parameters (issues 4 and 5 leave the names to us).

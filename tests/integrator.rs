@@ -207,12 +207,14 @@ fn run_up_error_falls_at_fourth_order_when_the_grid_is_refined() {
     // With a step limit above the longest step (16.7 µs at 128 steps per
     // cycle and 1000 rpm; the stability bound of the reference is 43.8 µs),
     // so that steps_per_cycle alone sets the grid.
+    // (The RK4 paths: the Taylor-series integrator's steps do not depend on the grid.)
     let free = "analysis.max_step_us=40";
-    let (reference, _) = runup_outputs(&["analysis.steps_per_cycle=2048", free]);
+    let rk4 = "analysis.integrator=rk4";
+    let (reference, _) = runup_outputs(&["analysis.steps_per_cycle=2048", free, rk4]);
     let errors: Vec<f64> = [128, 256, 512]
         .iter()
         .map(|n| {
-            let (run, _) = runup_outputs(&[&format!("analysis.steps_per_cycle={n}"), free]);
+            let (run, _) = runup_outputs(&[&format!("analysis.steps_per_cycle={n}"), free, rk4]);
             let e = sample_errors(&run, &reference);
             e.iter().map(|(_, v)| *v).fold(0.0, f64::max)
         })

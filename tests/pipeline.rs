@@ -3,6 +3,7 @@
 
 use gearnoise::analysis::analyze;
 use gearnoise::config::ParamSet;
+use gearnoise::dynamics::simulator::Integrator;
 use gearnoise::dynamics::Method;
 use gearnoise::excitation::{GearSide, ToothSurface};
 use gearnoise::pipeline::{BlockOutcome, DriveSample, Interpolation, Pipeline, PipelineSettings};
@@ -383,7 +384,7 @@ fn one_propagator_per_operating_point_and_one_stage_grid_per_torque() {
         for s in sets {
             p.apply_set(s).unwrap();
         }
-        let mut pipe = Pipeline::new(&p.typed(), PipelineSettings::default()).unwrap();
+        let mut pipe = Pipeline::new(&p.typed(), rk4_settings()).unwrap();
         for &(rpm, torque) in drive {
             // Two blocks at each operating point.
             for _ in 0..2 {
@@ -409,6 +410,15 @@ fn one_propagator_per_operating_point_and_one_stage_grid_per_torque() {
     assert_eq!(builds(&[], &[(4875.0, 22.6); 5]), (1, 1));
 }
 
+/// The default settings on the RK4 paths (`analysis.integrator = rk4`): what
+/// propagator builds and the step cap are about.
+fn rk4_settings() -> PipelineSettings {
+    PipelineSettings {
+        integrator: Integrator::Rk4,
+        ..PipelineSettings::default()
+    }
+}
+
 /// A clock that advances one second per reading (so every timed build takes
 /// a whole number of seconds, at least one).
 fn ticking_clock() -> f64 {
@@ -419,8 +429,7 @@ fn ticking_clock() -> f64 {
 #[test]
 fn build_timing_uses_the_lent_clock_and_leaves_results_alone() {
     let run = |clock: bool| {
-        let mut pipe =
-            Pipeline::new(&ParamSet::nasa_glenn().typed(), PipelineSettings::default()).unwrap();
+        let mut pipe = Pipeline::new(&ParamSet::nasa_glenn().typed(), rk4_settings()).unwrap();
         if clock {
             pipe.time_builds_with(ticking_clock);
         }
@@ -454,7 +463,7 @@ fn low_speed_accel(max_step_us: f64, interpolation: Interpolation) -> Vec<f64> {
         steps_per_cycle: 16,
         max_step_seconds: max_step_us * 1e-6,
         interpolation,
-        ..PipelineSettings::default()
+        ..rk4_settings()
     };
     let mut pipe = Pipeline::new(&ParamSet::nasa_glenn().typed(), settings).unwrap();
     // Every input up front (10 ms apart), so that linear interpolation ramps

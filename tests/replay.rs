@@ -293,7 +293,11 @@ fn a_coarser_grid_trades_a_stated_accuracy_for_replay_speed() {
     let fine = replay("fine", &[]);
     let coarse = replay(
         "coarse",
-        &["analysis.max_step_us=20", "analysis.steps_per_cycle=64"],
+        &[
+            "analysis.max_step_us=20",
+            "analysis.steps_per_cycle=64",
+            "analysis.integrator=rk4",
+        ],
     );
     let (a, b) = (levels(&fine), levels(&coarse));
     assert_eq!(a.len(), 35);
@@ -519,7 +523,10 @@ fn the_replay_benchmark_reports_the_builds_and_their_time() {
         "bags/runup",
         "--config",
         "bags/runup.yaml",
+        "--set",
+        "analysis.integrator=rk4",
     ]);
+    // (The RK4 paths build propagators; the Taylor-series integrator none.)
     // "… 100 propagators built in X ms and 5 stage grids in Y ms of the wall time)"
     let after = |key: &str| -> f64 {
         let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key}: {text}")) + key.len()..];
@@ -547,7 +554,13 @@ fn the_replay_benchmark_reports_the_builds_and_their_time() {
         "analysis.max_step_us=20",
         "--set",
         "analysis.steps_per_cycle=64",
+        "--set",
+        "analysis.integrator=rk4",
     ]);
+    assert!(
+        coarse.contains("integrator: analysis.integrator = rk4\n"),
+        "{coarse}"
+    );
     assert!(
         coarse.contains("grid: analysis.steps_per_cycle = 64, analysis.max_step_us = 20\n"),
         "{coarse}"

@@ -319,6 +319,13 @@ fn dft_tolerance(ch: Channel) -> f64 {
     }
 }
 
+/// [`dft_tolerance`], or the RK4 grid's own error (1e-6 of the largest
+/// harmonic) where that is larger: for the Taylor-series simulator against an
+/// RK4 path.
+fn taylor_tolerance(ch: Channel) -> f64 {
+    dft_tolerance(ch).max(1e-6)
+}
+
 /// The difference allowed on a channel.
 type Allowed = fn(Channel) -> f64;
 
@@ -359,10 +366,12 @@ fn reference_point_agrees_on_every_path_with_the_documented_numbers() {
         (Path::Rk4Transient, Path::TableShooting, |_| 3e-9, 3e-9),
         // (The RK4 simulator's steps also land on the uniform phase grid,
         // not only on equal cuts of each event segment: 1e-8 apart.)
-        (Path::Simulator, Path::TableShooting, dft_tolerance, 1e-7),
+        // (The simulator's default integrator takes Taylor-series steps,
+        // converged far below the RK4 grid's own 4.4e-7 at 256 steps.)
+        (Path::Simulator, Path::TableShooting, taylor_tolerance, 1e-6),
         (Path::SimulatorRk4, Path::TableShooting, dft_tolerance, 1e-7),
         // The same samples: no DFT error between these.
-        (Path::Simulator, Path::SimulatorRk4, |_| 2e-7, 1e-7),
+        (Path::Simulator, Path::SimulatorRk4, |_| 1e-6, 1e-6),
         (Path::Peer, Path::SimulatorRk4, |_| 5e-7, 1e-7),
     ];
     for (a, b, allowed, state) in pairs {

@@ -115,6 +115,11 @@ pub fn bench_replay(bag: &Path, config: &RecordedConfigArgs, peer: bool) -> anyh
             "grid: analysis.steps_per_cycle = {}, analysis.max_step_us = {}",
             analysis.steps_per_cycle, analysis.max_step_us
         );
+        // (The grid applies to the RK4 paths; the Taylor-series steps are the model's own.)
+        println!(
+            "integrator: analysis.integrator = {}",
+            analysis.integrator.word()
+        );
         if let Some((seconds, steps)) = peer_run {
             print_peer(
                 rounds,

@@ -14,7 +14,10 @@ fn recover_drops_metadata_records_a_failed_crc_leaves_unverified() {
     let bag = tmp.path().join("flipped");
     std::fs::create_dir(&bag).unwrap();
     let mut bytes = std::fs::read("bags/runup/runup_0.mcap").unwrap();
-    let at = 1745;
+    // The '2' of the value "0.32" after the name and its 4-byte length (byte
+    // 1745 when the issue was filed; the record has grown since).
+    let name = b"inertia.pinion.mass_kg";
+    let at = bytes.windows(name.len()).position(|w| w == name).unwrap() + name.len() + 4 + 3;
     let text = String::from_utf8_lossy(&bytes[at - 40..at + 10]).into_owned();
     assert!(text.contains("inertia.pinion.mass_kg"), "{text}");
     assert_eq!(bytes[at], b'2');
