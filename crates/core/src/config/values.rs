@@ -201,29 +201,53 @@ fn convert(spec: &ParamSpec, v: &Yaml, base_dir: Option<&Path>) -> Result<Value>
     }
 }
 
-/// Levenshtein distance, for "did you mean" hints.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != *cb);
+/// Edit distances up to this one give a "did you mean" hint.
+const HINT_DISTANCE: usize = 4;
+
+/// The Levenshtein distance of `a` and `b` (`b_len` its length in chars) when it is at most
+/// `limit`, for "did you mean" hints; `None` beyond. The work is bounded by the names
+/// registered, not by `a`: the distance is at least the difference of the lengths, so a
+/// name far longer or shorter is never compared, and the rows stop once every entry
+/// exceeds `limit`.
+fn edit_distance_within(a: &[char], b: &str, b_len: usize, limit: usize) -> Option<usize> {
+    if a.len().abs_diff(b_len) > limit {
+        return None;
+    }
+    let mut prev: Vec<usize> = (0..=b_len).collect();
+    let mut cur = vec![0; b_len + 1];
+    for (i, ca) in a.iter().enumerate() {
+        cur[0] = i + 1;
+        for (j, cb) in b.chars().enumerate() {
+            let cost = usize::from(*ca != cb);
             cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
         }
-        prev = cur;
+        // Entries never decrease from one row to the next's minimum: past the limit, stop.
+        if cur.iter().all(|&d| d > limit) {
+            return None;
+        }
+        std::mem::swap(&mut prev, &mut cur);
     }
-    prev[b.len()]
+    Some(prev[b_len]).filter(|&d| d <= limit)
 }
 
 /// An unknown-parameter error naming the key, the value (if any) and the nearest name.
 fn unknown(name: &str, value: Option<&Yaml>) -> Error {
+    // Names longer than every registered one by more than the hint distance are not
+    // compared (nor turned into chars beyond that).
+    let longest = registry::all()
+        .map(|s| s.name.chars().count())
+        .max()
+        .unwrap_or(0);
+    let a: Vec<char> = name.chars().take(longest + HINT_DISTANCE + 1).collect();
     let best = registry::all()
-        .map(|s| (edit_distance(name, s.name), s.name))
+        .filter_map(|s| {
+            let d = edit_distance_within(&a, s.name, s.name.chars().count(), HINT_DISTANCE)?;
+            Some((d, s.name))
+        })
         .min();
     let hint = match best {
-        Some((d, n)) if d <= 4 => format!(" (did you mean `{n}`?)"),
-        _ => " (see docs/parameters.md)".to_string(),
+        Some((_, n)) => format!(" (did you mean `{n}`?)"),
+        None => " (see docs/parameters.md)".to_string(),
     };
     Error::UnknownParameter {
         name: name.to_string(),
@@ -451,5 +475,71 @@ impl ParamSet {
             .map(|(k, v)| (k.to_string(), v.to_json()))
             .collect::<serde_json::Map<_, _>>();
         serde_json::Value::Object(map)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The full Levenshtein distance (the hint's definition, unbounded).
+    fn full_distance(a: &str, b: &str) -> usize {
+        let b: Vec<char> = b.chars().collect();
+        let mut prev: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut cur = vec![i + 1; b.len() + 1];
+            for (j, cb) in b.iter().enumerate() {
+                let cost = usize::from(ca != *cb);
+                cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
+            }
+            prev = cur;
+        }
+        prev[b.len()]
+    }
+
+    fn hint(name: &str) -> String {
+        match unknown(name, None) {
+            Error::UnknownParameter { hint, .. } => hint,
+            other => panic!("not an unknown-parameter error: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_hint_is_that_of_the_nearest_name_by_full_distance() {
+        let long = "x".repeat(4000);
+        let mut names = vec![
+            "operating.sped_rpm",
+            "operating.speed_rpmx",
+            "gear.pinion.teth",
+            "gaer.module_mm",
+            "node.max_speed",
+            "zz",
+            "",
+            "é.ü",
+            "operating",
+            "analysis.harmonic",
+            long.as_str(),
+        ];
+        let cut: Vec<String> = registry::all()
+            .flat_map(|s| {
+                let n = s.name;
+                [format!("{n}__"), format!("{n}_____"), n[1..].to_string()]
+            })
+            .collect();
+        names.extend(cut.iter().map(String::as_str));
+        for name in names {
+            let best = registry::all()
+                .map(|s| (full_distance(name, s.name), s.name))
+                .min();
+            let expected = match best {
+                Some((d, n)) if d <= HINT_DISTANCE => format!(" (did you mean `{n}`?)"),
+                _ => " (see docs/parameters.md)".to_string(),
+            };
+            assert_eq!(hint(name), expected, "{name:?}");
+        }
+        assert_eq!(
+            hint("operating.sped_rpm"),
+            " (did you mean `operating.speed_rpm`?)"
+        );
     }
 }
