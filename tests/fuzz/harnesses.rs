@@ -47,11 +47,29 @@ fn text(data: &[u8]) -> String {
     String::from_utf8_lossy(data).into_owned()
 }
 
+/// Where the scratch files go: `/dev/shm` (a tmpfs) when it takes a file, else the temp
+/// directory. The MCAP harnesses write, read and delete a file (and `mcap_recover` a bag
+/// directory) per case; on a disk file system that metadata work, not the parsing, was most
+/// of a case (`mcap_recover`: ~10 ms a case in /tmp on ext4, ~2 ms in /dev/shm).
+fn scratch_dir() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let shm = Path::new("/dev/shm");
+        let probe = shm.join(format!("gearnoise-fuzz-{}.probe", std::process::id()));
+        if std::fs::write(&probe, b"").is_ok() {
+            let _ = std::fs::remove_file(&probe);
+            shm.to_path_buf()
+        } else {
+            std::env::temp_dir()
+        }
+    })
+}
+
 /// A scratch path of this process and thread (each test thread fuzzes its own harness).
 fn scratch(ext: &str) -> PathBuf {
     let thread = format!("{:?}", std::thread::current().id());
     let tag: String = thread.chars().filter(|c| c.is_ascii_digit()).collect();
-    std::env::temp_dir().join(format!("gearnoise-fuzz-{}-{tag}.{ext}", std::process::id()))
+    scratch_dir().join(format!("gearnoise-fuzz-{}-{tag}.{ext}", std::process::id()))
 }
 
 fn types() -> Vec<String> {
