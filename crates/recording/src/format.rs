@@ -262,7 +262,7 @@ pub(crate) fn decode_chunk(buf: &[u8], offset: u64) -> Result<DecodedChunk, Prob
     // Parsed in place: the compressed data stays borrowed from the map.
     let parsed =
         parse_body(rec.op, rec.body).map_err(|e| (offset, format!("chunk record: {e}")))?;
-    let Record::Chunk { header, .. } = parsed else {
+    let Record::Chunk { header, data } = parsed else {
         return Err((offset, "chunk record did not parse as a chunk".into()));
     };
     // The decompressor allocates the declared size up front: check it first.
@@ -274,6 +274,13 @@ pub(crate) fn decode_chunk(buf: &[u8], offset: u64) -> Result<DecodedChunk, Prob
                 header.uncompressed_size, header.compressed_size
             ),
         ));
+    }
+    // The mcap crate's reader of an uncompressed chunk subtracts each inner record's length
+    // from the bytes left without checking it (0.26, `linear_reader.rs:745`: an overflow
+    // panic with debug assertions, a wrapped count without): the records must tile the data.
+    if header.compression.is_empty() {
+        uncompressed_records_fit(&data)
+            .map_err(|e| (offset, format!("uncompressed chunk: {e}")))?;
     }
     if header.uncompressed_size > MAX_CHUNK_BYTES {
         return Err((
@@ -324,6 +331,36 @@ pub(crate) fn decode_chunk(buf: &[u8], offset: u64) -> Result<DecodedChunk, Prob
         }
     }
     Ok(out)
+}
+
+/// Checks that the records of an uncompressed chunk's data (opcode, u64 length, body) end
+/// exactly where the data ends.
+fn uncompressed_records_fit(data: &[u8]) -> Result<(), String> {
+    let mut at = 0usize;
+    while at < data.len() {
+        let left = data.len() - at;
+        let Some(len) = data
+            .get(at + 1..at + 9)
+            .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")))
+        else {
+            return Err(format!(
+                "{left} byte(s) at {at} of its {} bytes of records, too few for a record's \
+                 opcode and length (9)",
+                data.len()
+            ));
+        };
+        if len > (left - 9) as u64 {
+            return Err(format!(
+                "record 0x{:02x} at {at} of its {} bytes of records declares {len} bytes, \
+                 {} left",
+                data[at],
+                data.len(),
+                left - 9
+            ));
+        }
+        at += 9 + len as usize;
+    }
+    Ok(())
 }
 
 /// Keeps the first metadata record of each name.
