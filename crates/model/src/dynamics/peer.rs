@@ -25,7 +25,7 @@ pub type PeerState = SVector<f64, 12>;
 
 /// Why the peer cannot run a system.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("the RK4 peer runs only the 6dof-ltv model with simplified stiffness, coulomb or no friction, physical damping, no freeze, no contact loss and no tip relief: {0}")]
+#[error("the RK4 peer runs only the 6dof-ltv model with simplified stiffness, coulomb or no friction, physical damping, no freeze, no contact loss, no tip relief and smooth flanks: {0}")]
 pub struct PeerUnsupported(pub &'static str);
 
 /// One drive piece: speed and torque linear from `start` to `end` (held when

@@ -22,6 +22,7 @@
 
 use super::coefficients::{EffectivePair, MeshCoefficients};
 use super::equations::{State, DOF, XI, X_G, X_P, Y_G, Y_P};
+use super::lti::modes::SixDofModes;
 use super::peer::{Constants, LinearSegments, Segment};
 use super::system::GearSystem;
 use crate::excitation::Coordinate;
@@ -267,7 +268,7 @@ impl SeriesModel {
 
 /// ω (rad/s) of the fastest undamped mode of M q̈ + (K_b + k v vᵀ) q = 0 with
 /// k the largest Σk_i of the cycle (docs/model.md §7: the LTI's natural
-/// frequencies at that stiffness).
+/// frequencies at that stiffness, [`SixDofModes::at_stiffness`]).
 fn fastest_mode(system: &GearSystem, lin: &LinearSegments) -> f64 {
     let c = &lin.c;
     let mut k_max: f64 = 0.0;
@@ -277,17 +278,7 @@ fn fastest_mode(system: &GearSystem, lin: &LinearSegments) -> f64 {
             k_max = k_max.max(total);
         }
     }
-    let b = &system.bearings;
-    let mass = system.mass_diagonal();
-    let v = [0.0, 1.0, c.rbp, -c.rbg, -1.0, 0.0];
-    let bearing = [b.ky_p, b.kx_p, 0.0, 0.0, b.kx_g, b.ky_g];
-    // M^(-1/2) K M^(-1/2), symmetric.
-    let k = nalgebra::SMatrix::<f64, 6, 6>::from_fn(|r, s| {
-        let diag = if r == s { bearing[r] } else { 0.0 };
-        (diag + k_max * v[r] * v[s]) / (mass[r] * mass[s]).sqrt()
-    });
-    let eig = nalgebra::SymmetricEigen::new(k);
-    eig.eigenvalues.max().max(0.0).sqrt()
+    SixDofModes::at_stiffness(system, k_max).omega[5]
 }
 
 /// An excitation every pair in contact sees alike, a mesh-harmonic sine:

@@ -3,13 +3,17 @@
 //! passed in. The same calls always give bit-identical outputs (no clocks, no
 //! threads, no globals).
 //!
-//! Two paths, chosen by the block's drive alone (so the choice never depends
-//! on history):
+//! With [`Integrator::Taylor`] (the default) every block of a model whose
+//! coefficients are linear between events takes Taylor-series steps
+//! (`simulator_taylor.rs`). Otherwise one of the RK4 paths, chosen by the
+//! block's drive alone (so the choice never depends on history):
 //! - constant speed and torque over the block, linear model, sine or uniform
 //!   surfaces: the exact one-cycle propagator of [`CycleTable`] (built once per
 //!   operating point and kept until a block at another one), with one short
 //!   RK4 step from the grid node before each output sample;
-//! - otherwise (speed or torque ramps, contact loss, measured per-tooth traces):
+//! - a speed ramp at constant torque of such a model: RK4 in the mesh phase on
+//!   the propagator's stage grid (`simulator_ramp.rs`);
+//! - otherwise (torque ramps, contact loss, measured per-tooth traces):
 //!   RK4 whose steps land on every event phase, on a uniform phase grid of
 //!   `steps_per_cycle` and on every output sample time ([`Simulator::advance_rk4`]).
 
@@ -357,7 +361,9 @@ impl<'a> Simulator<'a> {
     /// the whole span), calling `sink` with the outputs at the start of each
     /// interval: sample k is at `sim.time + k·dt`.
     ///
-    /// A block at constant speed and torque of a linear model goes through the
+    /// With [`Integrator::Taylor`], a block of a model with linear coefficient
+    /// pieces (see `series.rs`) takes Taylor-series steps. Otherwise a block at
+    /// constant speed and torque of a linear model goes through the
     /// exact one-cycle propagator; a speed ramp at constant torque of such a
     /// model (friction independent of the speed) through RK4 in the mesh phase
     /// on the propagator's stage grid (`simulator_ramp.rs`); anything else

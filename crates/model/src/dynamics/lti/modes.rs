@@ -36,12 +36,16 @@ const MAX_SWEEPS: usize = 1000;
 impl SixDofModes {
     /// Solve the undamped symmetric problem of `system`.
     pub fn of(system: &GearSystem) -> Self {
+        Self::at_stiffness(system, system.mesh.mean_stiffness)
+    }
+
+    /// The same problem with the mesh stiffness `k` (N/m) in place of k̄.
+    pub fn at_stiffness(system: &GearSystem, k: f64) -> Self {
         let pair = &system.mesh.pair;
         let (rp, rg) = (pair.base_radius_p, pair.base_radius_g);
         let (mp, mg) = (system.mass_p, system.mass_g);
         let (jp, jg) = (system.inertia_p, system.inertia_g);
         let b = &system.bearings;
-        let k = system.mesh.mean_stiffness;
         let mass = [mp, mp, jp, jg, mg, mg];
 
         let mut modes: Vec<(f64, Vector6<f64>)> = Vec::with_capacity(6);
