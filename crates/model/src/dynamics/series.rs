@@ -16,24 +16,24 @@
 //! Writing z(σ) = Σ_k Z_k σ^k, order k of these equations gives Z_{k+2} from
 //! Z_0 … Z_{k+1}: a recurrence costing about one right-hand side per order.
 //! A step of order p is accurate to ~(ω h)^(p+1)/(p+1)! for a mode of ω rad/s,
-//! so [`ORDER`] = 20 steps ~3 rad of the fastest mode at ~1e-10, where RK4
-//! needs ~0.1 rad per step for the same local error. Dense output: the
-//! polynomial itself, at any σ of the step.
+//! so [`ORDER`] = 16 steps [`OMEGA_STEP`] = 2.4 rad of the fastest mode at
+//! ~1e-8, where RK4 needs ~0.1 rad per step for the same local error. Dense
+//! output: every output channel (accelerations, bearing and mesh forces, the
+//! DTE) is a polynomial of the step too, made with the state's, and a sample
+//! is one Horner evaluation of it at its σ.
 
-use super::coefficients::{EffectivePair, MeshCoefficients};
-use super::equations::{State, DOF, XI, X_G, X_P, Y_G, Y_P};
+use super::equations::{Channel, Outputs, State, CHANNELS, DOF, XI, X_G, X_P, Y_G, Y_P};
 use super::lti::modes::SixDofModes;
 use super::peer::{Constants, LinearSegments, Segment};
 use super::system::GearSystem;
 use crate::excitation::Coordinate;
-use crate::gear::MAX_PAIRS;
 use std::f64::consts::PI;
 
 /// Series order p: terms up to σ^p.
 pub(super) const ORDER: usize = 16;
 
 /// ω h of the fastest mode per step at [`ORDER`] (local error ~3^21/21! ≈ 2e-10).
-pub(super) const OMEGA_STEP: f64 = 2.4;
+pub(super) const OMEGA_STEP: f64 = 3.0;
 
 /// The drive at a step's start: phase law and torque.
 #[derive(Debug, Clone, Copy)]
@@ -46,6 +46,39 @@ pub(super) struct StepDrive {
     /// T_p, N·m, and dT_p/dt, N·m/s.
     pub torque: f64,
     pub torque_rate: f64,
+}
+
+/// A segment's mesh terms summed over its pairs, as polynomials in its cycle
+/// phase τ̄: with k_i = k0_i + k1_i τ̄ and X_pi = x0_i + p_b τ̄,
+/// Σ k_i = k0 + k1 τ̄, Σ μ_i k_i = f0 + f1 τ̄ and Σ μ_i X_pi k_i = p0 + p1 τ̄ + p2 τ̄².
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SegmentSums {
+    /// N/m, N/m per cycle.
+    k: [f64; 2],
+    f: [f64; 2],
+    /// N, N per cycle, N per cycle².
+    p: [f64; 3],
+}
+
+impl SegmentSums {
+    fn new(c: &Constants, seg: &Segment) -> Self {
+        let mut out = SegmentSums {
+            k: [0.0; 2],
+            f: [0.0; 2],
+            p: [0.0; 3],
+        };
+        for i in 0..c.slots {
+            let (k0, k1, mu, x0) = (seg.k0[i], seg.k1[i], seg.mu[i], seg.x0[i]);
+            out.k[0] += k0;
+            out.k[1] += k1;
+            out.f[0] += mu * k0;
+            out.f[1] += mu * k1;
+            out.p[0] += mu * k0 * x0;
+            out.p[1] += mu * (k0 * c.base_pitch + k1 * x0);
+            out.p[2] += mu * k1 * c.base_pitch;
+        }
+        out
+    }
 }
 
 /// The summed mesh terms of one step as polynomials in σ.
@@ -62,123 +95,186 @@ struct StepPolys {
 }
 
 impl StepPolys {
-    fn new(c: &Constants, seg: &Segment, d: &StepDrive, h: f64) -> Self {
-        let tb = [d.tau, d.mesh_rate * h, 0.5 * d.mesh_accel * h * h];
-        let mut out = StepPolys {
-            k: [0.0; 3],
-            f: [0.0; 3],
-            p: [0.0; 5],
+    /// The segment's sums at τ̄(σ) = t0 + t1 σ + t2 σ² of a step of `h` s.
+    fn new(sums: &SegmentSums, d: &StepDrive, h: f64) -> Self {
+        let [t0, t1, t2] = [d.tau, d.mesh_rate * h, 0.5 * d.mesh_accel * h * h];
+        let line = |[a0, a1]: [f64; 2]| [a1.mul_add(t0, a0), a1 * t1, a1 * t2];
+        // τ̄(σ)² = t0² + 2 t0 t1 σ + (t1² + 2 t0 t2) σ² + 2 t1 t2 σ³ + t2² σ⁴.
+        let [p0, p1, p2] = sums.p;
+        StepPolys {
+            k: line(sums.k),
+            f: line(sums.f),
+            p: [
+                p2.mul_add(t0 * t0, p1.mul_add(t0, p0)),
+                (p1 + 2.0 * p2 * t0) * t1,
+                p2.mul_add(t1.mul_add(t1, 2.0 * t0 * t2), p1 * t2),
+                2.0 * p2 * t1 * t2,
+                p2 * t2 * t2,
+            ],
             torque: [d.torque, d.torque_rate * h],
-        };
-        for i in 0..c.slots {
-            let k = [
-                seg.k0[i] + seg.k1[i] * tb[0],
-                seg.k1[i] * tb[1],
-                seg.k1[i] * tb[2],
-            ];
-            let x = [
-                seg.x0[i] + c.base_pitch * tb[0],
-                c.base_pitch * tb[1],
-                c.base_pitch * tb[2],
-            ];
-            let mu = seg.mu[i];
-            for (m, &km) in k.iter().enumerate() {
-                out.k[m] += km;
-                out.f[m] += mu * km;
-                for (n, &xn) in x.iter().enumerate() {
-                    out.p[m + n] += mu * km * xn;
-                }
-            }
         }
-        out
     }
 }
 
-/// The Taylor series of one step: z(σ) = Σ_k Z_k σ^k, Z_k = z^(k)(0) h^k / k!.
-#[derive(Debug, Clone)]
+/// Terms Z_0 … Z_{TERMS−1} of a step's state series: the output series run
+/// to σ^[`ORDER`], and the accelerations of order k need Z_{k+2}.
+const TERMS: usize = ORDER + 3;
+
+/// 1/((k+1)(k+2)): Z_{k+2} = z̈_k h² / ((k+1)(k+2)).
+const INV_PAIR_PRODUCT: [f64; ORDER + 1] = {
+    let mut out = [0.0; ORDER + 1];
+    let mut k = 0;
+    while k <= ORDER {
+        out[k] = 1.0 / ((k + 1) * (k + 2)) as f64;
+        k += 1;
+    }
+    out
+};
+
+/// The Taylor series of one step: z(σ) = Σ_k Z_k σ^k, Z_k = z^(k)(0) h^k / k!,
+/// and every output channel of (6.10)–(6.14) as a polynomial in σ.
+#[derive(Debug, Clone, Default)]
 pub(super) struct StepSeries {
     /// Z_k (m), order by order: `z[k][j]` for elastic coordinate j.
-    z: [[f64; DOF]; ORDER + 1],
+    z: [[f64; DOF]; TERMS],
+    /// The outputs' σ^k coefficients, `out[k][channel]`, in the channels'
+    /// units ([`Channel`]); the loaded STE is not a polynomial and is made at
+    /// each sample ([`StepSeries::outputs_at`]).
+    out: [[f64; CHANNELS]; ORDER + 1],
+    /// K(σ) = Σ k_i, N/m.
+    stiffness: [f64; 3],
     /// Step length, s.
     h: f64,
 }
 
 impl StepSeries {
-    /// The series of a step of `h` s in `seg` from `start` under drive `d`.
-    pub(super) fn new(
+    /// Make the series of a step of `h` s in a segment with `sums` from
+    /// `start` under drive `d`; with `reports` the net Δh channel is kept
+    /// (else zero, as the other paths' coefficients without a report).
+    ///
+    /// Order k of the equations of motion gives the accelerations z̈_k from
+    /// Z_k, Z_{k+1} and the mesh term s_0 … s_k. Only s_k depends on the
+    /// order just made (through δ_{k+1}), and z̈_k is linear in it, so each
+    /// order is split into the part of the lower orders (`rest`) and a gain
+    /// per step times s_k: the chain from one order to the next is then two
+    /// fused multiply-adds (s_k from δ_{k+1}, δ_{k+2} from s_k), and the rest
+    /// of an order's work runs beside it.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn fill(
+        &mut self,
         c: &Constants,
-        seg: &Segment,
+        sums: &SegmentSums,
         sine: Option<&CommonSine>,
         d: &StepDrive,
         start: &State,
         h: f64,
-    ) -> Self {
-        let polys = StepPolys::new(c, seg, d, h);
-        let (beta, h2, inv_h) = (c.damping_per_k / h, h * h, 1.0 / h);
-        // e + β ė of the excitation, per order.
-        let mut excitation = [0.0; ORDER + 1];
-        if let Some(sine) = sine {
-            let e = sine.series(d, h);
-            for k in 0..ORDER {
-                excitation[k] = e[k] + beta * (k + 1) as f64 * e[k + 1];
-            }
-        }
-        let mut z = [[0.0; DOF]; ORDER + 1];
-        z[0] = start.pos;
-        z[1] = start.vel.map(|v| v * h);
-        let delta = |z: &[[f64; DOF]; ORDER + 1], k: usize| z[k][XI] + z[k][X_P] - z[k][X_G];
+        reports: bool,
+    ) {
+        let polys = StepPolys::new(sums, d, h);
+        let (beta, inv_h, h2) = (c.damping_per_k / h, 1.0 / h, h * h);
+        let e = sine.map_or([0.0; TERMS], |sine| sine.series(d, h));
+        let delta = |zk: &[f64; DOF]| zk[XI] + zk[X_P] - zk[X_G];
+        // z̈_k's response to s_k, and θ̈_p's and θ̈_g's, per unit of s_k.
+        let (k0, f0, p0) = (polys.k[0], polys.f[0], polys.p[0]);
+        let gain_tp = -(c.rbp * k0 + p0) * c.inv[2];
+        let gain_tg = (c.rbg * k0 + c.line * f0 - p0) * c.inv[3];
+        let gain = [
+            -f0 * c.inv[0],
+            -k0 * c.inv[0],
+            c.rbp * gain_tp - c.rbg * gain_tg,
+            k0 * c.inv[1],
+            f0 * c.inv[1],
+        ];
+        let gain_delta = gain[XI] + gain[X_P] - gain[X_G];
         let ratio = c.rbg / c.rbp;
-        // s(σ) coefficients so far.
-        let mut s = [0.0; ORDER + 1];
-        let mut delta_next = delta(&z, 0);
-        for k in 0..ORDER - 1 {
-            let delta_k = delta_next;
-            delta_next = delta(&z, k + 1);
-            s[k] = delta_k + beta * (k + 1) as f64 * delta_next - excitation[k];
-            let conv = |poly: &[f64]| {
-                let mut acc = 0.0;
-                for (m, cm) in poly.iter().enumerate().take(k + 1) {
-                    acc += cm * s[k - m];
-                }
-                acc
+        // Z_k and Z_{k+1}; s_{k−1} … s_{k−4} (zero below order 0); the
+        // torque's terms still to come.
+        let (mut z0, mut z1) = (start.pos, start.vel.map(|v| v * h));
+        (self.z[0], self.z[1]) = (z0, z1);
+        let mut past = [0.0; 4];
+        let mut torque = polys.torque;
+        let (mut delta_k, mut delta_next) = (delta(&z0), delta(&z1));
+        for k in 0..=ORDER {
+            // The mesh sums Σ poly_m s_{k−m} over the orders below k.
+            let [s1, s2, s3, s4] = past;
+            let rn = polys.k[1].mul_add(s1, polys.k[2] * s2);
+            let rf = polys.f[1].mul_add(s1, polys.f[2] * s2);
+            let rp = polys.p[3].mul_add(s3, polys.p[4] * s4);
+            let rp = polys.p[1].mul_add(s1, polys.p[2].mul_add(s2, rp));
+            let tq = torque[0];
+            torque = [torque[1], 0.0];
+            let kf = (k + 1) as f64;
+            let vel: [f64; DOF] = std::array::from_fn(|j| kf * inv_h * z1[j]);
+            let tp = (tq - c.rbp * rn - rp) * c.inv[2];
+            let tg = (c.rbg * rn + c.line * rf - rp - tq * ratio) * c.inv[3];
+            let bearing = |i: usize, j: usize, load: f64| {
+                (-c.c[i]).mul_add(vel[j], (-c.k[i]).mul_add(z0[j], load))
             };
-            let (sn, sf, sxp) = (conv(&polys.k), conv(&polys.f), conv(&polys.p));
-            let sxg = c.line * sf - sxp;
-            let tq = if k < 2 { polys.torque[k] } else { 0.0 };
-            let vel = |j: usize| (k + 1) as f64 * z[k + 1][j] * inv_h;
-            let theta_p = (tq - c.rbp * sn - sxp) * c.inv[2];
-            let theta_g = (-tq * ratio + c.rbg * sn + sxg) * c.inv[3];
-            let scale = h2 / ((k + 1) * (k + 2)) as f64;
-            let acc = [
-                (-c.c[0] * vel(Y_P) - c.k[0] * z[k][Y_P] - sf) * c.inv[0],
-                (-c.c[1] * vel(X_P) - c.k[1] * z[k][X_P] - sn) * c.inv[0],
-                c.rbp * theta_p - c.rbg * theta_g,
-                (-c.c[2] * vel(X_G) - c.k[2] * z[k][X_G] + sn) * c.inv[1],
-                (-c.c[3] * vel(Y_G) - c.k[3] * z[k][Y_G] + sf) * c.inv[1],
+            let rest = [
+                bearing(0, Y_P, -rf) * c.inv[0],
+                bearing(1, X_P, -rn) * c.inv[0],
+                c.rbp * tp - c.rbg * tg,
+                bearing(2, X_G, rn) * c.inv[1],
+                bearing(3, Y_G, rf) * c.inv[1],
             ];
-            z[k + 2] = acc.map(|a| a * scale);
+            let excitation = (beta * kf).mul_add(e[k + 1], e[k]);
+            let sk = (beta * kf).mul_add(delta_next, delta_k - excitation);
+            let acc: [f64; DOF] = std::array::from_fn(|j| gain[j].mul_add(sk, rest[j]));
+            let scale = h2 * INV_PAIR_PRODUCT[k];
+            let z2 = acc.map(|a| a * scale);
+            self.z[k + 2] = z2;
+            let row = &mut self.out[k];
+            row[Channel::Dh as usize] = if reports { e[k] } else { 0.0 };
+            row[Channel::Ste as usize] = 0.0;
+            row[Channel::Dte as usize] = delta_k;
+            row[Channel::AccelPx as usize] = c.rbp.mul_add(gain_tp.mul_add(sk, tp), acc[X_P]);
+            row[Channel::AccelPy as usize] = acc[Y_P];
+            row[Channel::AccelGx as usize] = c.rbg.mul_add(gain_tg.mul_add(sk, tg), acc[X_G]);
+            row[Channel::AccelGy as usize] = acc[Y_G];
+            let force = |i: usize, j: usize| c.k[i].mul_add(z0[j], c.c[i] * vel[j]);
+            row[Channel::BearingPx as usize] = force(1, X_P);
+            row[Channel::BearingPy as usize] = force(0, Y_P);
+            row[Channel::BearingGx as usize] = force(2, X_G);
+            row[Channel::BearingGy as usize] = force(3, Y_G);
+            row[Channel::MeshForce as usize] = k0.mul_add(sk, rn);
+            // The next order's δ = ξ + x_p − x_g, straight from s_k.
+            delta_k = delta_next;
+            let rest_delta = rest[XI] + rest[X_P] - rest[X_G];
+            delta_next = gain_delta.mul_add(sk, rest_delta) * scale;
+            past = [sk, s1, s2, s3];
+            (z0, z1) = (z1, z2);
         }
-        StepSeries { z, h }
+        self.stiffness = polys.k;
+        self.h = h;
     }
 
-    /// The state at σ ∈ [0, 1] of the step (Horner's scheme).
+    /// The outputs at σ ∈ [0, 1] of the step (Horner's scheme), as
+    /// [`super::equations::outputs`] gives them; with `reports` the loaded STE
+    /// W/K + Δh at pinion torque `torque_nm` (N·m) and the net Δh.
     #[inline]
-    pub(super) fn state_at(&self, sigma: f64) -> State {
-        let z = &self.z;
-        let mut pos = z[ORDER];
-        let mut vel = z[ORDER].map(|v| v * ORDER as f64);
-        for k in (1..ORDER).rev() {
-            let kf = k as f64;
-            for j in 0..DOF {
-                pos[j] = pos[j] * sigma + z[k][j];
-                vel[j] = vel[j] * sigma + kf * z[k][j];
+    pub(super) fn outputs_at(
+        &self,
+        c: &Constants,
+        sigma: f64,
+        torque_nm: f64,
+        reports: bool,
+    ) -> Outputs {
+        let mut y = self.out[ORDER];
+        for row in self.out[..ORDER].iter().rev() {
+            for (v, r) in y.iter_mut().zip(row) {
+                *v = v.mul_add(sigma, *r);
             }
         }
-        let inv_h = 1.0 / self.h;
-        State {
-            pos: std::array::from_fn(|j| pos[j] * sigma + z[0][j]),
-            vel: vel.map(|v| v * inv_h),
+        if reports {
+            let [k0, k1, k2] = self.stiffness;
+            let total = k2.mul_add(sigma, k1).mul_add(sigma, k0);
+            if total > 0.0 {
+                y[Channel::Ste as usize] = torque_nm / c.rbp / total + y[Channel::Dh as usize];
+            } else {
+                y[Channel::Dh as usize] = 0.0;
+            }
         }
+        y
     }
 
     /// The state at the step's end (σ = 1).
@@ -187,7 +283,7 @@ impl StepSeries {
         for (k, zk) in self.z.iter().enumerate().rev() {
             for j in 0..DOF {
                 pos[j] += zk[j];
-                vel[j] += k as f64 * zk[j];
+                vel[j] = (k as f64).mul_add(zk[j], vel[j]);
             }
         }
         let inv_h = 1.0 / self.h;
@@ -199,15 +295,17 @@ impl StepSeries {
 }
 
 /// What the Taylor-series path needs of a system: its linear coefficient
-/// pieces and the longest step.
+/// pieces and the longest step in each.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct SeriesModel {
     pub(super) lin: LinearSegments,
+    /// Per segment of `lin`: its mesh sums.
+    pub(super) sums: Vec<SegmentSums>,
     /// The flanks' excitation (None: smooth flanks).
     pub(super) sine: Option<CommonSine>,
-    /// Longest step, s: [`OMEGA_STEP`] over the fastest undamped mode at the
-    /// cycle's largest mesh stiffness (with 10 % margin).
-    pub(super) max_step: f64,
+    /// Per segment: the longest step, s, [`OMEGA_STEP`] over the fastest
+    /// undamped mode at the segment's largest mesh stiffness (with 10 % margin).
+    pub(super) max_step: Vec<f64>,
 }
 
 impl SeriesModel {
@@ -215,69 +313,37 @@ impl SeriesModel {
     pub(super) fn new(system: &GearSystem) -> Option<Self> {
         let lin = LinearSegments::new(system).ok()?;
         let sine = CommonSine::of(system).ok()?;
-        let omega = fastest_mode(system, &lin);
-        (omega.is_finite() && omega > 0.0).then(|| SeriesModel {
-            max_step: OMEGA_STEP / (1.1 * omega),
+        let sums: Vec<SegmentSums> = lin
+            .segments
+            .iter()
+            .map(|seg| SegmentSums::new(&lin.c, seg))
+            .collect();
+        let mut max_step = Vec::with_capacity(sums.len());
+        for (j, sum) in sums.iter().enumerate() {
+            let omega = fastest_mode(system, sum, [lin.bounds[j], lin.bounds[j + 1]]);
+            if !(omega.is_finite() && omega > 0.0) {
+                return None;
+            }
+            max_step.push(OMEGA_STEP / (1.1 * omega));
+        }
+        Some(SeriesModel {
             lin,
+            sums,
             sine,
+            max_step,
         })
-    }
-
-    /// The coefficients at cycle phase `tau` of `segment` and mesh rate
-    /// `rate` (cycles/s), in the form the equations of motion take, with the
-    /// net Δh = e and the loaded static transmission error W/Σk_i + e when `report`.
-    pub(super) fn coefficients(
-        &self,
-        segment: usize,
-        tau: f64,
-        rate: f64,
-        torque_nm: f64,
-        report: bool,
-    ) -> MeshCoefficients {
-        let (e, e_rate) = self.sine.map_or((0.0, 0.0), |s| s.at(tau, rate));
-        let c = &self.lin.c;
-        let seg = &self.lin.segments[segment];
-        let mut out = MeshCoefficients {
-            pairs: [EffectivePair::default(); MAX_PAIRS],
-            count: c.slots,
-            net_dh: 0.0,
-            ste: 0.0,
-        };
-        let mut total = 0.0;
-        for (i, p) in out.pairs.iter_mut().enumerate().take(c.slots) {
-            let k = seg.k0[i] + seg.k1[i] * tau;
-            let arm_p = seg.x0[i] + c.base_pitch * tau;
-            *p = EffectivePair {
-                k,
-                c: c.damping_per_k * k,
-                mu: seg.mu[i],
-                arm_p,
-                arm_g: c.line - arm_p,
-                e,
-                e_rate,
-            };
-            total += k;
-        }
-        if report && total > 0.0 {
-            out.net_dh = e;
-            out.ste = torque_nm / c.rbp / total + e;
-        }
-        out
     }
 }
 
 /// ω (rad/s) of the fastest undamped mode of M q̈ + (K_b + k v vᵀ) q = 0 with
-/// k the largest Σk_i of the cycle (docs/model.md §7: the LTI's natural
-/// frequencies at that stiffness, [`SixDofModes::at_stiffness`]).
-fn fastest_mode(system: &GearSystem, lin: &LinearSegments) -> f64 {
-    let c = &lin.c;
-    let mut k_max: f64 = 0.0;
-    for (j, seg) in lin.segments.iter().enumerate() {
-        for tau in [lin.bounds[j], lin.bounds[j + 1]] {
-            let total: f64 = (0..c.slots).map(|i| seg.k0[i] + seg.k1[i] * tau).sum();
-            k_max = k_max.max(total);
-        }
-    }
+/// k the largest Σk_i of a segment over its phases `bounds` (docs/model.md
+/// §7: the LTI's natural frequencies at that stiffness,
+/// [`SixDofModes::at_stiffness`]; they grow with k).
+fn fastest_mode(system: &GearSystem, sums: &SegmentSums, bounds: [f64; 2]) -> f64 {
+    let k_max = bounds
+        .map(|tau| sums.k[1].mul_add(tau, sums.k[0]))
+        .into_iter()
+        .fold(0.0, f64::max);
     SixDofModes::at_stiffness(system, k_max).omega[5]
 }
 
@@ -368,15 +434,15 @@ impl CommonSine {
     }
 
     /// The Taylor coefficients in σ of e over a step of `h` s under drive
-    /// `d`, through order [`ORDER`]: with θ(σ) = 2πN τ̄(σ) = θ0 + θ1 σ + θ2 σ²,
+    /// `d`, through σ^(TERMS−1): with θ(σ) = 2πN τ̄(σ) = θ0 + θ1 σ + θ2 σ²,
     /// (sin θ)' = θ' cos θ and (cos θ)' = −θ' sin θ give
     /// (k+1) S_{k+1} = θ1 C_k + 2θ2 C_{k−1} and (k+1) C_{k+1} = −θ1 S_k − 2θ2 S_{k−1}.
-    fn series(&self, d: &StepDrive, h: f64) -> [f64; ORDER + 1] {
+    fn series(&self, d: &StepDrive, h: f64) -> [f64; TERMS] {
         let w = 2.0 * PI * self.harmonic;
         let (t1, t2) = (w * d.mesh_rate * h, w * 0.5 * d.mesh_accel * h * h);
-        let (mut sin, mut cos) = ([0.0; ORDER + 1], [0.0; ORDER + 1]);
+        let (mut sin, mut cos) = ([0.0; TERMS], [0.0; TERMS]);
         (sin[0], cos[0]) = (w * d.tau).sin_cos();
-        for k in 0..ORDER {
+        for k in 0..TERMS - 1 {
             let (c1, s1) = if k > 0 {
                 (cos[k - 1], sin[k - 1])
             } else {

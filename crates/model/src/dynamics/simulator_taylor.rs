@@ -1,11 +1,11 @@
 //! The Taylor-series path of [`Simulator`] (docs/model.md §8.5): blocks of a
 //! model with linear coefficient pieces (see [`super::series`]) at held or
 //! linearly ramped speed and torque. Steps end on every event phase and are
-//! otherwise as long as [`SeriesModel::max_step`]; output samples are read
-//! off each step's polynomial, so the step length does not depend on the
-//! output rate.
+//! otherwise as long as the segment's [`SeriesModel::max_step`]; output samples are read
+//! off each step's output polynomials, so the step length does not depend on
+//! the output rate.
 
-use super::equations::{motion, outputs, Outputs};
+use super::equations::Outputs;
 use super::series::{SeriesModel, StepDrive, StepSeries};
 use super::simulator::{DriveRamp, SimState, Simulator};
 
@@ -42,6 +42,7 @@ impl Simulator<'_> {
             .min(segments - 1);
         let (mut s, mut next) = (0.0, 0);
         let mut state = sim.state;
+        let mut series = StepSeries::default();
         loop {
             let seg_end = cycle + bounds[j + 1];
             let last = seg_end >= end_phase;
@@ -51,7 +52,7 @@ impl Simulator<'_> {
                 law.time_of(seg_end).clamp(s, span)
             };
             if s1 > s {
-                let n = ((s1 - s) / model.max_step).ceil().max(1.0) as usize;
+                let n = ((s1 - s) / model.max_step[j]).ceil().max(1.0) as usize;
                 let h = (s1 - s) / n as f64;
                 for m in 0..n {
                     let t0 = s + h * m as f64;
@@ -63,20 +64,21 @@ impl Simulator<'_> {
                         torque: law.torque(t0),
                         torque_rate: law.torque_rate(),
                     };
-                    let seg = &model.lin.segments[j];
-                    let series =
-                        StepSeries::new(&model.lin.c, seg, model.sine.as_ref(), &step, &state, h);
-                    let lo_hi = (bounds[j], bounds[j + 1]);
+                    series.fill(
+                        &model.lin.c,
+                        &model.sums[j],
+                        model.sine.as_ref(),
+                        &step,
+                        &state,
+                        h,
+                        self.reports,
+                    );
                     while next < samples && (next as f64 * dt < t1 || (last && m + 1 == n)) {
                         let at = next as f64 * dt;
-                        let phase = law.phase(at);
-                        let tau = (phase - cycle).clamp(lo_hi.0, lo_hi.1);
-                        let torque = law.torque(at);
-                        let rate = law.per_omega() * law.omega(at);
-                        let coeffs = model.coefficients(j, tau, rate, torque, self.reports);
-                        let z = series.state_at((at - t0) / h);
-                        let m = motion(self.system, &coeffs, &z, torque, true);
-                        sink(phase, &outputs(self.system, &coeffs, &z, &m));
+                        let sigma = (at - t0) / h;
+                        let y =
+                            series.outputs_at(&model.lin.c, sigma, law.torque(at), self.reports);
+                        sink(law.phase(at), &y);
                         next += 1;
                     }
                     state = series.end();

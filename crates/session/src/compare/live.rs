@@ -61,8 +61,8 @@ impl LiveComparison {
             delay_s,
             refs: VecDeque::new(),
             pending: VecDeque::new(),
-            measured: OrderTracker::new(revolutions, teeth),
-            predicted: OrderTracker::new(revolutions, teeth),
+            measured: OrderTracker::new(revolutions, teeth, harmonics),
+            predicted: OrderTracker::new(revolutions, teeth, harmonics),
             frame_id: String::new(),
             max_pending: usize::MAX,
         }

@@ -4,6 +4,7 @@
 
 pub mod clock;
 pub mod convert;
+mod harmonic_sums;
 pub mod inputs;
 pub mod order_tracking;
 pub mod runner;

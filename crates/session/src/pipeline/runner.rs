@@ -163,7 +163,7 @@ impl Pipeline {
         let teeth = system.mesh.pair.spec.pinion.teeth;
         Ok(Pipeline {
             clock: BlockClock::new(settings.block_samples, settings.sample_rate_hz),
-            tracker: OrderTracker::new(settings.revolutions, teeth),
+            tracker: OrderTracker::new(settings.revolutions, teeth, settings.harmonics),
             torque_history: TorqueHistory::default(),
             inputs: DriveInputs::new(settings.limits, settings.interpolation),
             gamma: TransferFunction::from_params(&params.acoustics)?,
