@@ -3,6 +3,9 @@
 //! ramps, smooth and sinusoidal flanks, every output channel; and the models
 //! it does not take fall back to the RK4 paths bit for bit.
 
+mod common;
+
+use common::test_models::worst_relative_to_peak as worst;
 use gearnoise::config::ParamSet;
 use gearnoise::dynamics::equations::CHANNELS;
 use gearnoise::dynamics::simulator::{DriveRamp, Integrator, SimState, Simulator};
@@ -33,25 +36,6 @@ fn run(
         sim.advance(&mut s, &drive(k), DT, 512, |y| out.push(*y));
     }
     (out, s)
-}
-
-/// Largest difference of any channel relative to that channel's peak.
-fn worst(a: &[[f64; CHANNELS]], b: &[[f64; CHANNELS]]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    (0..CHANNELS)
-        .map(|c| {
-            let peak = b.iter().fold(0.0_f64, |m, y| m.max(y[c].abs()));
-            let diff = a
-                .iter()
-                .zip(b)
-                .fold(0.0_f64, |m, (x, y)| m.max((x[c] - y[c]).abs()));
-            if peak > 0.0 {
-                diff / peak
-            } else {
-                diff
-            }
-        })
-        .fold(0.0, f64::max)
 }
 
 fn ramp(

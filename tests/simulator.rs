@@ -1,5 +1,8 @@
 //! The transient simulator against the periodic steady state, and its determinism.
 
+mod common;
+
+use common::test_models::worst_relative_to_peak;
 use gearnoise::acoustics::spectrum::single_sided_spectrum;
 use gearnoise::config::ParamSet;
 use gearnoise::dynamics::simulator::{DriveRamp, SimState, Simulator};
@@ -94,23 +97,6 @@ fn same_inputs_give_the_same_outputs_whatever_the_block_split() {
     assert_eq!(again.1, reference.1);
     assert_eq!(reference.1.len(), 2048);
     assert!(reference.1.iter().all(|y| y.iter().all(|v| v.is_finite())));
-    // Per channel: the largest difference relative to the channel's largest magnitude.
-    let worst = |got: &[[f64; 12]]| -> f64 {
-        (0..12)
-            .map(|c| {
-                let scale = reference.1.iter().fold(0.0f64, |m, y| m.max(y[c].abs()));
-                let diff = got
-                    .iter()
-                    .zip(&reference.1)
-                    .fold(0.0f64, |m, (a, b)| m.max((a[c] - b[c]).abs()));
-                if scale > 0.0 {
-                    diff / scale
-                } else {
-                    diff
-                }
-            })
-            .fold(0.0, f64::max)
-    };
     let tens: Vec<usize> = [100; 10].into_iter().chain([24]).collect();
     for split in [&[1024][..], &[256, 256, 512], &[1, 511, 300, 212], &tens] {
         let other = run(split);
@@ -125,7 +111,7 @@ fn same_inputs_give_the_same_outputs_whatever_the_block_split() {
             "split {split:?}: {phase}"
         );
         assert_eq!(other.1.len(), reference.1.len());
-        let w = worst(&other.1);
+        let w = worst_relative_to_peak(&other.1, &reference.1);
         eprintln!("split {split:?}: worst relative difference {w:e}");
         assert!(
             w <= TOLERANCE,

@@ -398,3 +398,23 @@ pub fn all_paths<A>(model: &TestModel<A>, steps: usize) -> Vec<Spectrum> {
         .filter_map(|&path| run(path, &system, op, steps))
         .collect()
 }
+
+/// Largest difference of any channel of `a` from `b`, relative to that
+/// channel's peak in `b` (absolute where the peak is zero).
+pub fn worst_relative_to_peak(a: &[[f64; CHANNELS]], b: &[[f64; CHANNELS]]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    (0..CHANNELS)
+        .map(|c| {
+            let peak = b.iter().fold(0.0_f64, |m, y| m.max(y[c].abs()));
+            let diff = a
+                .iter()
+                .zip(b)
+                .fold(0.0_f64, |m, (x, y)| m.max((x[c] - y[c]).abs()));
+            if peak > 0.0 {
+                diff / peak
+            } else {
+                diff
+            }
+        })
+        .fold(0.0, f64::max)
+}

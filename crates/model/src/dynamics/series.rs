@@ -1,7 +1,8 @@
 //! Taylor-series steps of the 6DOF LTV model with linear coefficient pieces
 //! (docs/model.md §6, §8.5; the model class of [`super::peer::LinearSegments`]:
-//! simplified stiffness, Coulomb or no friction, smooth flanks, physical
-//! damping, no contact loss).
+//! simplified stiffness, Coulomb or no friction, physical damping, no contact
+//! loss; flanks smooth or with a mesh-harmonic sine every pair sees alike,
+//! [`CommonSine`]).
 //!
 //! Between two events the pair stiffnesses k_i and moment arms X_pi are linear
 //! in the cycle phase τ̄, μ_i is constant, c_i = (3.6) × k_i, and over a block
@@ -14,10 +15,11 @@
 //!
 //! with K = Σ k_i (degree 2 in σ), F = Σ μ_i k_i (2), P = Σ μ_i X_pi k_i (4).
 //! Writing z(σ) = Σ_k Z_k σ^k, order k of these equations gives Z_{k+2} from
-//! Z_0 … Z_{k+1}: a recurrence costing about one right-hand side per order.
-//! A step of order p is accurate to ~(ω h)^(p+1)/(p+1)! for a mode of ω rad/s,
-//! so [`ORDER`] = 16 steps [`OMEGA_STEP`] = 2.4 rad of the fastest mode at
-//! ~1e-8, where RK4 needs ~0.1 rad per step for the same local error. Dense
+//! Z_k, Z_{k+1} and the mesh terms of the orders up to k: a recurrence costing
+//! about one right-hand side per order. A step of order p is accurate to
+//! ~(ω h)^(p+1)/(p+1)! for a mode of ω rad/s, so [`ORDER`] = 16 steps
+//! [`OMEGA_STEP`] = 3.0 rad of the fastest mode at ~4e-7, where RK4 needs
+//! ~0.1 rad per step for a local error of that size. Dense
 //! output: every output channel (accelerations, bearing and mesh forces, the
 //! DTE) is a polynomial of the step too, made with the state's, and a sample
 //! is one Horner evaluation of it at its σ.
@@ -29,10 +31,11 @@ use super::system::GearSystem;
 use crate::excitation::Coordinate;
 use std::f64::consts::PI;
 
-/// Series order p: terms up to σ^p.
+/// Series order p: the output channels' terms up to σ^p (the state's up to
+/// σ^(p+2), which the accelerations of order p need).
 pub(super) const ORDER: usize = 16;
 
-/// ω h of the fastest mode per step at [`ORDER`] (local error ~3^21/21! ≈ 2e-10).
+/// ω h of the fastest mode per step at [`ORDER`] (local error ~3^17/17! ≈ 4e-7).
 pub(super) const OMEGA_STEP: f64 = 3.0;
 
 /// The drive at a step's start: phase law and torque.

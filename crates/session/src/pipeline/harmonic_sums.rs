@@ -90,8 +90,9 @@ pub(super) struct ChunkSums<const N: usize> {
 }
 
 impl<const N: usize> ChunkSums<N> {
-    /// Chunk sums of harmonics 1..=harmonics. A chunk keeps at least 8
-    /// samples per harmonic, so the sums take at most 16·N bytes per sample.
+    /// Chunk sums of harmonics 1..=harmonics. A chunk (16·N bytes per
+    /// harmonic) spans at least 8 samples per harmonic, so the kept sums take
+    /// at most 2·N bytes per sample of the window.
     pub(super) fn new(harmonics: usize) -> Self {
         ChunkSums {
             harmonics,

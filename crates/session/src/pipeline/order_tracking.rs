@@ -67,8 +67,8 @@ fn twiddle(phase: f64) -> Complex<f64> {
 pub struct OrderTracker<const N: usize> {
     /// Mesh cycles per window: revolutions × z_p.
     cycles: usize,
-    /// The samples with their twiddles, computed once when pushed (a window
-    /// is summed at every report, so each sample several times).
+    /// The samples with their twiddles, computed once when pushed (a window's
+    /// first and last points and ragged ends are summed at every report).
     samples: VecDeque<(PhaseSample<N>, Complex<f64>)>,
     /// Samples pushed since the tracker was made (the next one's index).
     pushed: u64,
@@ -97,9 +97,8 @@ impl<const N: usize> OrderTracker<N> {
         let n = self.samples.len();
         if n >= 3 {
             let (mid, tw) = &self.samples[n - 2];
-            let span = self.samples[n - 1].0.phase - self.samples[n - 3].0.phase;
-            self.sums
-                .push(self.pushed - 2, *tw, &mid.values, 0.5 * span);
+            let weight = self.inner_weight(n - 2);
+            self.sums.push(self.pushed - 2, *tw, &mid.values, weight);
         }
         // Keep one sample before the window start for interpolation.
         let newest = sample.phase;
@@ -107,6 +106,12 @@ impl<const N: usize> OrderTracker<N> {
             self.samples.pop_front();
         }
         self.sums.forget_before(self.first_index());
+    }
+
+    /// The trapezoidal weight of kept sample `i` between two kept neighbours,
+    /// cycles: half the phase span from the one before to the one after.
+    fn inner_weight(&self, i: usize) -> f64 {
+        0.5 * (self.samples[i + 1].0.phase - self.samples[i - 1].0.phase)
     }
 
     /// Global index of the oldest sample kept.
@@ -204,11 +209,7 @@ impl<const N: usize> OrderTracker<N> {
             let inner = |acc: &mut HarmonicSums<N>, range: std::ops::Range<usize>| {
                 for i in range {
                     let (s, tw) = at(i);
-                    acc.add(
-                        *tw,
-                        &s.values,
-                        0.5 * (at(i + 1).0.phase - at(i - 1).0.phase),
-                    );
+                    acc.add(*tw, &s.values, self.inner_weight(i));
                 }
             };
             let base = self.first_index();
